@@ -1,0 +1,112 @@
+//! The [`Brdf`] trait: the contract every reflectance model meets, and [`BrdfSample`].
+
+use glam::{DVec2, DVec3};
+
+use crate::Rgb;
+
+/// A bidirectional reflectance distribution function in the local shading frame.
+///
+/// The conventions are those of the crate documentation ([`crate`]): normal +z, both directions
+/// pointing away from the surface, `eval` without the cosine factor, 0 below the horizon, and
+/// densities with respect to solid angle.
+///
+/// The trait is object safe; models are used as `&dyn Brdf` or `Box<dyn Brdf>` throughout the
+/// toolkit, and `Send + Sync` so that integrators can evaluate them from several threads.
+///
+/// ```
+/// use brdf::{Brdf, Lambertian, Rgb};
+/// use glam::{DVec2, DVec3};
+/// let m = Lambertian::new(Rgb::splat(0.5)).unwrap();
+/// let wo = DVec3::Z;
+/// let s = m.sample(wo, DVec2::new(0.3, 0.6)).unwrap();
+/// assert!((s.pdf - m.pdf(s.wi, wo)).abs() < 1e-15);
+/// // weight = f · cos θi / pdf = albedo for cosine-weighted sampling of a Lambertian.
+/// assert!((s.weight - Rgb::splat(0.5)).max_channel().abs() < 1e-15);
+/// ```
+pub trait Brdf: Send + Sync {
+    /// A short description with the parameters, e.g. `Phong(n = 100, C = (n+2)/(2π))`.
+    fn name(&self) -> String;
+
+    /// f_r(wi, wo) in sr⁻¹ per channel, without the cosine factor; 0 when either direction is
+    /// at or below the horizon.
+    fn eval(&self, wi: DVec3, wo: DVec3) -> Rgb;
+
+    /// Draws an incident direction for the outgoing direction `wo` from the uniform numbers
+    /// `u ∈ [0,1)²`. Returns `None` when the draw falls outside the upper hemisphere (or `wo`
+    /// is below it); [`Brdf::pdf`] accounts for those failures, so that ∫ pdf = 1 − P(None).
+    fn sample(&self, wo: DVec3, u: DVec2) -> Option<BrdfSample>;
+
+    /// The solid-angle density with which [`Brdf::sample`] draws `wi` for this `wo`.
+    fn pdf(&self, wi: DVec3, wo: DVec3) -> f64;
+
+    /// Where the model concentrates its reflection for `wo`, when it has one lobe: integrators
+    /// split their panels around it. `None` (the default) means "no hint".
+    fn lobe(&self, _wo: DVec3) -> Option<LobeHint> {
+        None
+    }
+
+    /// True when f_r depends on the azimuths only through φi − φo (rotation about the normal
+    /// leaves it unchanged). The default, `false`, is always safe.
+    fn is_isotropic(&self) -> bool {
+        false
+    }
+
+    /// f_r · max(cos θi, 0): the integrand of the reflection equation under unit illumination.
+    fn eval_cos(&self, wi: DVec3, wo: DVec3) -> Rgb {
+        self.eval(wi, wo) * wi.z.max(0.0)
+    }
+}
+
+/// One draw of [`Brdf::sample`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BrdfSample {
+    /// The incident direction, a unit vector of the upper hemisphere.
+    pub wi: DVec3,
+    /// Its solid-angle density, > 0.
+    pub pdf: f64,
+    /// The Monte Carlo weight f_r(wi, wo) · cos θi / pdf.
+    pub weight: Rgb,
+}
+
+impl BrdfSample {
+    /// The sample `wi` with density `pdf`, weighted by `f_cos / pdf` (`f_cos` = f_r · cos θi).
+    /// `None` when the density is not positive and finite, so that no caller ever divides by 0.
+    pub fn from_eval(wi: DVec3, pdf: f64, f_cos: Rgb) -> Option<BrdfSample> {
+        (pdf > 0.0 && pdf.is_finite()).then(|| BrdfSample { wi, pdf, weight: f_cos / pdf })
+    }
+}
+
+/// A hint about the shape of a model's reflection for one outgoing direction.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LobeHint {
+    /// The unit direction of the peak (for Phong, the mirror direction R of wo).
+    pub axis: DVec3,
+    /// The lobe's angular scale in radians: the angle from the axis at which it has fallen to
+    /// about e^{-1/2} of its peak (`≈ 1/√n` for a cosⁿ lobe; π/2 or more for a broad one).
+    pub width: f64,
+}
+
+impl LobeHint {
+    /// The hint for a cosⁿ lobe around `axis`: cosⁿ α ≈ exp(−n α²/2), so the width is 1/√n,
+    /// capped at π/2.
+    pub fn cosine_power(axis: DVec3, exponent: f64) -> LobeHint {
+        let width = if exponent > 0.0 { exponent.sqrt().recip() } else { f64::INFINITY };
+        LobeHint { axis, width: width.min(std::f64::consts::FRAC_PI_2) }
+    }
+}
+
+macro_rules! forward_brdf {
+    ($($ptr:ty),*) => {$(
+        impl<T: Brdf + ?Sized> Brdf for $ptr {
+            fn name(&self) -> String { (**self).name() }
+            fn eval(&self, wi: DVec3, wo: DVec3) -> Rgb { (**self).eval(wi, wo) }
+            fn sample(&self, wo: DVec3, u: DVec2) -> Option<BrdfSample> { (**self).sample(wo, u) }
+            fn pdf(&self, wi: DVec3, wo: DVec3) -> f64 { (**self).pdf(wi, wo) }
+            fn lobe(&self, wo: DVec3) -> Option<LobeHint> { (**self).lobe(wo) }
+            fn is_isotropic(&self) -> bool { (**self).is_isotropic() }
+            fn eval_cos(&self, wi: DVec3, wo: DVec3) -> Rgb { (**self).eval_cos(wi, wo) }
+        }
+    )*};
+}
+
+forward_brdf!(&T, Box<T>, std::sync::Arc<T>);

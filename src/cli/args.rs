@@ -1,0 +1,85 @@
+//! Parsing of arguments shared by several subcommands.
+
+use brdf::geometry::{radians, spherical_direction};
+use glam::DVec3;
+
+use super::CliError;
+
+/// A direction given on the command line as `θ,φ`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AnglePair {
+    /// θ as typed.
+    pub theta: f64,
+    /// φ as typed.
+    pub phi: f64,
+}
+
+impl std::str::FromStr for AnglePair {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        let parts: Vec<&str> = s.split(',').map(str::trim).collect();
+        let [t, p] = parts[..] else {
+            return Err(format!("`{s}`: expected two angles `θ,φ`, e.g. `30,0` with --degrees"));
+        };
+        let num = |x: &str, what: &str| -> Result<f64, String> {
+            let v: f64 = x.parse().map_err(|_| format!("`{x}` is not a number ({what})"))?;
+            if v.is_finite() { Ok(v) } else { Err(format!("{what} = {x}: must be finite")) }
+        };
+        Ok(AnglePair { theta: num(t, "θ")?, phi: num(p, "φ")? })
+    }
+}
+
+impl AnglePair {
+    /// The angles in radians.
+    pub fn radians(self, degrees: bool) -> (f64, f64) {
+        if degrees { (radians(self.theta), radians(self.phi)) } else { (self.theta, self.phi) }
+    }
+
+    /// The unit vector in the local frame.
+    pub fn direction(self, degrees: bool) -> DVec3 {
+        let (t, p) = self.radians(degrees);
+        spherical_direction(t, p)
+    }
+}
+
+/// Loads the MODEL argument.
+pub fn load_model(arg: &str) -> Result<Box<dyn brdf::Brdf>, CliError> {
+    Ok(brdf::spec::load_model(arg)?)
+}
+
+/// A direction as JSON: its angles in degrees and its vector.
+pub fn direction_json(w: DVec3) -> serde_json::Value {
+    let (t, p) = brdf::geometry::spherical_angles(w);
+    serde_json::json!({
+        "theta_deg": brdf::geometry::degrees(t),
+        "phi_deg": brdf::geometry::degrees(p),
+        "vector": [w.x, w.y, w.z],
+    })
+}
+
+/// A direction for people: `θ = 30.000°, φ = 0.000°`.
+pub fn direction_text(w: DVec3) -> String {
+    let (t, p) = brdf::geometry::spherical_angles(w);
+    format!("θ = {:8.4}°, φ = {:8.4}°", brdf::geometry::degrees(t), brdf::geometry::degrees(p))
+}
+
+/// Checks that a count given on the command line is positive.
+pub fn positive(name: &str, n: u64) -> Result<u64, CliError> {
+    if n == 0 { Err(CliError::Input(format!("{name} must be at least 1"))) } else { Ok(n) }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn angle_pairs_parse_and_reject_bad_input() {
+        assert_eq!("30,-45".parse::<AnglePair>().unwrap(), AnglePair { theta: 30.0, phi: -45.0 });
+        assert_eq!(" 0.5 , 1 ".parse::<AnglePair>().unwrap(), AnglePair { theta: 0.5, phi: 1.0 });
+        assert!("30".parse::<AnglePair>().is_err());
+        assert!("30,x".parse::<AnglePair>().unwrap_err().contains("`x`"));
+        assert!("NaN,0".parse::<AnglePair>().is_err());
+        assert!("1,2,3".parse::<AnglePair>().is_err());
+    }
+}
