@@ -3,15 +3,13 @@
 //! Exit codes: 0 success, 1 a verdict failed, 2 bad usage or bad input (one line on stderr
 //! naming the problem).
 
-mod cli;
-
 use std::process::ExitCode;
 
 use clap::Parser;
 
 fn main() -> ExitCode {
-    let args = cli::Cli::parse();
-    match cli::run(args) {
+    let args = brdfkit::cli::Cli::parse();
+    match brdfkit::cli::run(args) {
         Ok(code) => code,
         Err(e) => {
             eprintln!("brdfkit: error: {e}");

@@ -1,6 +1,6 @@
 //! The subcommands, one module each, and what they share: argument parsing and errors.
 
-mod args;
+pub mod args;
 mod eval;
 mod sample;
 
