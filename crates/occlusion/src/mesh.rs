@@ -142,7 +142,9 @@ impl TriangleMesh {
     }
 
     fn bvh_ray(ray: &Ray) -> Option<BvhRay> {
-        let d = ray.dir.as_vec3a();
+        // −0.0 components become +0.0: obvhs takes the octant from `d < 0` but the inverse
+        // direction from the sign bit, and a ray with a −0.0 component would miss every box.
+        let d = ray.dir.map(|c| if c == 0.0 { 0.0 } else { c }).as_vec3a();
         let o: Vec3A = ray.origin.as_vec3a();
         (o.is_finite() && d.is_finite() && d != Vec3A::ZERO).then(|| {
             // The f32 interval is widened by the padding's worth so that it contains the f64 one.
@@ -305,6 +307,52 @@ mod tests {
         let mut r = Ray::new(DVec3::new(0.0, 0.0, 0.4), DVec3::X);
         r.tmax = 0.9;
         assert!(!m.hits(&r));
+    }
+
+    /// The BVH finds exactly the hits of a brute-force loop over the triangles.
+    #[test]
+    fn bvh_queries_agree_with_brute_force() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../data/scenes/meshes/torus.obj");
+        let m = TriangleMesh::load_obj(&path, 1.0, DVec3::ZERO).unwrap();
+        assert_eq!(m.len(), 1024);
+        let mut hits = 0;
+        for i in 0..2000 {
+            let u = (i as f64 + 0.5) / 2000.0;
+            let v = (i as f64 * 0.618_033_988_749_895).fract();
+            let w = (i as f64 * 0.754_877_666_246_693).fract();
+            let origin = DVec3::new(4.0 * u - 2.0, 4.0 * v - 2.0, 1.0 * w - 0.5);
+            let dir = brdf::warp::sample_uniform_sphere(glam::DVec2::new(v, w));
+            let ray = Ray::new(origin, dir);
+            let wt = WatertightRay::new(&ray);
+            let brute = m
+                .triangles()
+                .iter()
+                .filter_map(|t| wt.intersect(t))
+                .filter(|&t| t > 0.0)
+                .fold(f64::INFINITY, f64::min);
+            let bvh = m.intersect(&ray).map_or(f64::INFINITY, |h| h.t);
+            assert_eq!(bvh, brute, "ray {i}: {ray:?}");
+            assert_eq!(m.hits(&ray), brute.is_finite(), "ray {i}");
+            hits += brute.is_finite() as usize;
+        }
+        assert!(hits > 200, "{hits}");
+        // Rays in the equatorial plane towards the axis meet the outer equator at 5 − 1.35
+        // (their direction has a −0.0 z component).
+        for k in 0..32 {
+            let phi = k as f64 * std::f64::consts::TAU / 32.0 + 0.05;
+            let dir = DVec3::new(phi.cos(), phi.sin(), 0.0);
+            let ray = Ray::new(5.0 * dir, -dir);
+            let wt = WatertightRay::new(&ray);
+            let brute = m
+                .triangles()
+                .iter()
+                .filter_map(|t| wt.intersect(t))
+                .filter(|&t| t > 0.0)
+                .fold(f64::INFINITY, f64::min);
+            assert!((brute - 3.65).abs() < 0.01, "φ = {phi}: brute force {brute}");
+            assert_eq!(m.intersect(&ray).map(|h| h.t), Some(brute), "φ = {phi}");
+        }
     }
 
     #[test]
