@@ -110,3 +110,11 @@ macro_rules! forward_brdf {
 }
 
 forward_brdf!(&T, Box<T>, std::sync::Arc<T>);
+
+/// A model prints as its [`Brdf::name`], so that `Box<dyn Brdf>` can appear in assertions and
+/// property-test reports.
+impl std::fmt::Debug for dyn Brdf {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.name())
+    }
+}

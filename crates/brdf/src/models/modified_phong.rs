@@ -5,6 +5,7 @@ use std::f64::consts::FRAC_1_PI;
 use glam::{DVec2, DVec3};
 
 use crate::error::{BrdfError, check_colour};
+use crate::geometry::reflect_about_normal;
 use crate::warp::{cosine_hemisphere_pdf, sample_cosine_hemisphere};
 use crate::{Brdf, BrdfSample, LobeHint, Phong, PhongNormalization, Rgb};
 
@@ -101,7 +102,12 @@ impl Brdf for ModifiedPhong {
         if wi.z <= 0.0 {
             return None;
         }
-        BrdfSample::from_eval(wi, self.pdf(wi, wo), self.eval_cos(wi, wo))
+        // One power of R·wi serves both the value and the mixture density.
+        let lobe = self.specular.lobe_value(reflect_about_normal(wo).dot(wi));
+        let f = self.diffuse * FRAC_1_PI + self.specular.scale() * lobe;
+        let n = self.specular.exponent();
+        let pdf = p * cosine_hemisphere_pdf(wi) + (1.0 - p) * (n + 1.0) * 0.5 * FRAC_1_PI * lobe;
+        BrdfSample::from_eval(wi, pdf, f * wi.z)
     }
 
     fn pdf(&self, wi: DVec3, wo: DVec3) -> f64 {

@@ -118,8 +118,13 @@ impl Phong {
         self.normalization.constant(self.exponent)
     }
 
+    /// ks · C, the factor in front of the lobe.
+    pub(crate) fn scale(&self) -> Rgb {
+        self.scale
+    }
+
     /// The lobe `max(c, 0)ⁿ` with `0⁰ = 0`.
-    fn lobe_value(&self, cos_alpha: f64) -> f64 {
+    pub(crate) fn lobe_value(&self, cos_alpha: f64) -> f64 {
         if cos_alpha > 0.0 { cos_alpha.powf(self.exponent) } else { 0.0 }
     }
 }
@@ -145,13 +150,21 @@ impl Brdf for Phong {
         if wo.z <= 0.0 {
             return None;
         }
-        let wi = self.lobe.sample(reflect_about_normal(wo), u);
+        let r = reflect_about_normal(wo);
+        let (wi, mut pdf) = self.lobe.sample_with_pdf(r, u);
         if wi.z <= 0.0 {
             return None;
         }
-        let pdf = self.pdf(wi, wo);
+        // The density computed while sampling agrees with `pdf(wi)` to n·ε/cos α relative; at the
+        // rim of the lobe (rare) recompute it from wi itself so the two stay consistent.
+        if r.dot(wi) < 1e-3 {
+            pdf = self.pdf(wi, wo);
+        }
+        if pdf <= 0.0 {
+            return None;
+        }
         // f cos θi / pdf = ks C cosⁿα cos θi / ((n+1)/(2π) cosⁿα), in closed form.
-        (pdf > 0.0).then(|| BrdfSample { wi, pdf, weight: self.weight_scale * wi.z })
+        Some(BrdfSample { wi, pdf, weight: self.weight_scale * wi.z })
     }
 
     fn pdf(&self, wi: DVec3, wo: DVec3) -> f64 {
@@ -208,7 +221,7 @@ mod tests {
                 count += 1;
                 let expected = p.eval(s.wi, wo) * s.wi.z / s.pdf;
                 assert!((s.weight - expected).max_channel().abs() < 1e-12 * expected.max_channel());
-                assert_eq!(s.pdf, p.pdf(s.wi, wo));
+                assert!((s.pdf - p.pdf(s.wi, wo)).abs() < 1e-13 * s.pdf);
             }
         }
         assert!(count > 90);

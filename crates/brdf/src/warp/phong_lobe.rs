@@ -43,18 +43,33 @@ impl PhongLobe {
 
     /// A direction of the lobe expressed in its own frame (axis = +z).
     pub fn sample_local(&self, u: DVec2) -> DVec3 {
-        // ln(cos α) = ln(1 − u₀)/(n+1); sin²α = 1 − cos²α = −expm1(2 ln cos α), accurate when the
-        // lobe is sharp and cos α is within rounding of 1.
+        self.sample_local_with_pdf(u).0
+    }
+
+    /// A direction of the lobe in its own frame and its density, computed together: one
+    /// logarithm and one exponential serve `cos α`, `sin α` and `cosⁿ α`.
+    pub fn sample_local_with_pdf(&self, u: DVec2) -> (DVec3, f64) {
+        // ln(cos α) = ln(1 − u₀)/(n+1). With m = cos α − 1 = expm1(ln cos α) computed directly,
+        // sin²α = −m (2 + m) stays accurate when the lobe is sharp and cos α rounds to 1.
         let ln_cos = (-u.x).ln_1p() / (self.exponent + 1.0);
-        let cos_a = ln_cos.exp();
-        let sin_a = (-(2.0 * ln_cos).exp_m1()).max(0.0).sqrt();
+        let m = ln_cos.exp_m1();
+        let cos_a = 1.0 + m;
+        let sin_a = (-m * (2.0 + m)).max(0.0).sqrt();
         let (s, c) = (TAU * u.y).sin_cos();
-        DVec3::new(sin_a * c, sin_a * s, cos_a)
+        // cos^{n+1} α = 1 − u₀, so cosⁿ α = (1 − u₀)/cos α without another power.
+        let pdf = (self.exponent + 1.0) * 0.5 * FRAC_1_PI * ((1.0 - u.x) / cos_a);
+        (DVec3::new(sin_a * c, sin_a * s, cos_a), pdf)
     }
 
     /// A direction of the lobe around the unit `axis`.
     pub fn sample(&self, axis: DVec3, u: DVec2) -> DVec3 {
         Frame::from_axis(axis).from_frame(self.sample_local(u))
+    }
+
+    /// A direction of the lobe around the unit `axis` and its density.
+    pub fn sample_with_pdf(&self, axis: DVec3, u: DVec2) -> (DVec3, f64) {
+        let (local, pdf) = self.sample_local_with_pdf(u);
+        (Frame::from_axis(axis).from_frame(local), pdf)
     }
 
     /// The solid-angle density at a direction whose cosine to the axis is `cos_alpha`.
@@ -104,6 +119,9 @@ mod tests {
                     assert!((w.length() - 1.0).abs() < 1e-12, "n={n} u={u:?}");
                     let pdf = lobe.pdf(axis, w);
                     assert!(pdf > 0.0 && pdf.is_finite(), "n={n} u={u:?} pdf={pdf}");
+                    let (w2, pdf2) = lobe.sample_with_pdf(axis, u);
+                    assert_eq!(w, w2);
+                    assert!((pdf2 - pdf).abs() <= 1e-12 * pdf.max(1.0) * (1.0 + n * 1e-3));
                 }
             }
         }
