@@ -1,7 +1,11 @@
 //! The subcommands, one module each, and what they share: argument parsing and errors.
 
 pub mod args;
+mod converge;
 mod eval;
+mod progress;
+mod render;
+mod reproduce;
 mod sample;
 
 use std::process::ExitCode;
@@ -23,6 +27,9 @@ pub struct Cli {
 enum Command {
     Eval(eval::EvalArgs),
     Sample(sample::SampleArgs),
+    Render(render::RenderArgs),
+    Converge(converge::ConvergeArgs),
+    Reproduce(reproduce::ReproduceArgs),
 }
 
 /// Runs one command line.
@@ -30,6 +37,9 @@ pub fn run(cli: Cli) -> Result<ExitCode, CliError> {
     match cli.command {
         Command::Eval(a) => eval::run(a),
         Command::Sample(a) => sample::run(a),
+        Command::Render(a) => render::run(a),
+        Command::Converge(a) => converge::run(a),
+        Command::Reproduce(a) => reproduce::run(a),
     }
 }
 
@@ -42,6 +52,12 @@ pub enum CliError {
     /// A model could not be built or loaded: exit code 2.
     #[error(transparent)]
     Brdf(#[from] brdf::BrdfError),
+    /// A scene, an estimator or a study/render setting is invalid: exit code 2.
+    #[error(transparent)]
+    Occlusion(#[from] occlusion::OcclusionError),
+    /// A plot could not be drawn or written: exit code 2.
+    #[error(transparent)]
+    Plot(#[from] crate::plot::PlotError),
 }
 
 impl CliError {

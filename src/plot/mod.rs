@@ -5,8 +5,10 @@
 //! A figure is anything that implements [`Figure`]: it draws itself on a plotters drawing area
 //! of any backend, and [`render`] picks the backend from the file name.
 
+mod image_grid;
 mod line_chart;
 
+pub use image_grid::{GridImage, ImageGrid};
 pub use line_chart::{LineChart, Scale, Series};
 
 use std::path::Path;
@@ -110,6 +112,14 @@ pub fn render(path: &Path, size: (u32, u32), figure: &impl Figure) -> Result<(),
             brdf::io::write_atomic(path, |w| w.write_all(svg.as_bytes()))?;
             Ok(())
         }
+    }
+}
+
+/// The file name `stem-SUFFIX.ext` for `name` (how a figure's companion plots are named).
+pub fn sibling_name(name: &str, suffix: &str) -> String {
+    match name.rsplit_once('.') {
+        Some((stem, ext)) => format!("{stem}-{suffix}.{ext}"),
+        None => format!("{name}-{suffix}"),
     }
 }
 
