@@ -1,6 +1,7 @@
-//! Shadow rays per second, on every core (rayon), for the built-in analytic scene and for a
-//! procedural mesh of 51 200 triangles, with a baseline that only draws the directions (the
-//! cost of the rays is the difference).
+//! Shadow rays per second, on every core (rayon), for the built-in analytic scene and for two
+//! procedural meshes of 51 200 triangles — a torus with rays leaving its own surface (the AO
+//! case) and a height field with rays leaving the ground (grazing rays that skim the surface, a
+//! hard case) — with a baseline that only draws the directions.
 //!
 //! `cargo bench -p occlusion --bench shadow_rays`; the throughput criterion prints is in rays/s.
 
@@ -50,6 +51,41 @@ fn terrain() -> TriangleMesh {
     TriangleMesh::new(&tris).expect("the terrain is a valid mesh")
 }
 
+/// A 320 × 80 torus (R = 1, r = 0.35; 51 200 triangles) and rays leaving the centroids of its
+/// triangles in cosine-distributed directions about the outward normal.
+fn torus_and_rays() -> (TriangleMesh, Vec<Ray>) {
+    let (nu, nv) = (320, 80);
+    let p = |i: usize, j: usize| {
+        let u = std::f64::consts::TAU * i as f64 / nu as f64;
+        let v = std::f64::consts::TAU * j as f64 / nv as f64;
+        DVec3::new(
+            (1.0 + 0.35 * v.cos()) * u.cos(),
+            (1.0 + 0.35 * v.cos()) * u.sin(),
+            0.35 * v.sin(),
+        )
+    };
+    let mut tris = Vec::with_capacity(2 * nu * nv);
+    for i in 0..nu {
+        for j in 0..nv {
+            tris.push([p(i, j), p(i + 1, j), p(i + 1, j + 1)]);
+            tris.push([p(i, j), p(i + 1, j + 1), p(i, j + 1)]);
+        }
+    }
+    let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(11);
+    let rays = (0..RAYS)
+        .map(|_| {
+            let t = &tris[(rng.random::<f64>() * tris.len() as f64) as usize];
+            let c = (t[0] + t[1] + t[2]) / 3.0;
+            let n = (t[1] - t[0]).cross(t[2] - t[0]).normalize();
+            let outward = c - DVec3::new(c.x, c.y, 0.0).normalize();
+            let n = if n.dot(outward) < 0.0 { -n } else { n };
+            let local = sample_cosine_hemisphere(DVec2::new(rng.random(), rng.random()));
+            Ray::new(c + 1e-4 * n, brdf::geometry::Frame::from_axis(n).from_frame(local))
+        })
+        .collect();
+    (TriangleMesh::new(&tris).expect("the torus is a valid mesh"), rays)
+}
+
 fn count_parallel(rays: &[Ray], occluded: impl Fn(&Ray) -> bool + Sync) -> usize {
     rays.par_chunks(4096).map(|c| c.iter().filter(|r| occluded(r)).count()).sum()
 }
@@ -65,10 +101,16 @@ fn bench(c: &mut Criterion) {
         b.iter(|| black_box(count_parallel(&rays, |r| scene.occluded(r))))
     });
 
+    let (torus, torus_rays) = torus_and_rays();
+    assert!(torus.len() >= 50_000);
+    g.bench_function("mesh torus 51200 triangles, rays from its surface", |b| {
+        b.iter(|| black_box(count_parallel(&torus_rays, |r| torus.hits(r))))
+    });
+
     let mesh = terrain();
     assert!(mesh.len() >= 50_000);
     let mesh_rays = ground_rays(terrain_height);
-    g.bench_function("mesh terrain 51200 triangles", |b| {
+    g.bench_function("mesh terrain 51200 triangles, rays from the ground", |b| {
         b.iter(|| black_box(count_parallel(&mesh_rays, |r| mesh.hits(r))))
     });
 
