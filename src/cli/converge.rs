@@ -103,6 +103,20 @@ pub fn rmse_chart(study: &Study, estimators: &[Estimator], title: &str) -> LineC
             ));
             continue;
         }
+        let zeros: Vec<u32> = c.rows.iter().filter(|r| r.rmse == 0.0).map(|r| r.n).collect();
+        if let Some(&first) = zeros.first() {
+            let suffix = c.rows.iter().skip_while(|r| r.n != first).all(|r| r.rmse == 0.0);
+            let which = if suffix {
+                format!("N ≥ {first}")
+            } else {
+                let list: Vec<String> = zeros.iter().map(u32::to_string).collect();
+                format!("N = {}", list.join(", "))
+            };
+            chart = chart.note(format!(
+                "{}: error exactly 0 at {which} (not drawable on a log axis)",
+                c.estimator
+            ));
+        }
         if let Some(r) = c.rows.first() {
             anchor = anchor.max(r.rmse * (r.n as f64).sqrt());
         }

@@ -149,7 +149,9 @@ fn ao_convergence_occluded(ctx: &Context) -> Result<Section, CliError> {
         "Experiment 1: AO where V ≠ 1",
         "AO under a unit sphere at height 2 (exact value 1 − (r/h)² = 0.75): every estimator \
          converges as N^-1/2, importance sampling with a smaller constant; stratified and Sobol \
-         numbers converge faster."
+         numbers converge faster (Sobol ≈ N^-1). Stratified cosine sampling is even exact for \
+         N ≥ 16 here: the occluded cone is the image of the centre square [¼, ¾]² under the \
+         concentric map, which the strata tile exactly."
             .into(),
         "sphere-over-plane",
         "under_sphere",

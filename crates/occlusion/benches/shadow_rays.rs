@@ -52,7 +52,7 @@ fn terrain() -> TriangleMesh {
 }
 
 /// A 320 × 80 torus (R = 1, r = 0.35; 51 200 triangles) and rays leaving the centroids of its
-/// triangles in cosine-distributed directions about the outward normal.
+/// triangles, in order, in cosine-distributed directions about the outward normal.
 fn torus_and_rays() -> (TriangleMesh, Vec<Ray>) {
     let (nu, nv) = (320, 80);
     let p = |i: usize, j: usize| {
@@ -73,8 +73,9 @@ fn torus_and_rays() -> (TriangleMesh, Vec<Ray>) {
     }
     let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(11);
     let rays = (0..RAYS)
-        .map(|_| {
-            let t = &tris[(rng.random::<f64>() * tris.len() as f64) as usize];
+        .map(|k| {
+            // In surface order, as a renderer's neighbouring pixels would shoot them.
+            let t = &tris[k * tris.len() / RAYS];
             let c = (t[0] + t[1] + t[2]) / 3.0;
             let n = (t[1] - t[0]).cross(t[2] - t[0]).normalize();
             let outward = c - DVec3::new(c.x, c.y, 0.0).normalize();
