@@ -87,13 +87,17 @@ pub struct Curve {
 }
 
 impl Curve {
-    /// The least-squares slope of log RMSE against log N over the rows with a non-zero error
-    /// (−0.5 for plain Monte Carlo); `None` with fewer than two such rows.
+    /// The asymptotic order of convergence: the least-squares slope of log RMSE against log N
+    /// over the rows with N ≥ 16 and a non-zero error (all non-zero rows when fewer than two
+    /// have N ≥ 16); −0.5 for plain Monte Carlo. `None` with fewer than two such rows.
+    ///
+    /// Small N are left out because they are not asymptotic: MIS at N = 1, for one, uses only
+    /// its first technique.
     pub fn slope(&self) -> Option<f64> {
-        let pts: Vec<(f64, f64)> = self
-            .rows
-            .iter()
-            .filter(|r| r.rmse > 0.0)
+        let nonzero = || self.rows.iter().filter(|r| r.rmse > 0.0);
+        let large = nonzero().filter(|r| r.n >= 16).count() >= 2;
+        let pts: Vec<(f64, f64)> = nonzero()
+            .filter(|r| !large || r.n >= 16)
             .map(|r| ((r.n as f64).ln(), r.rmse.ln()))
             .collect();
         if pts.len() < 2 {

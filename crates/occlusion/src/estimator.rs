@@ -339,7 +339,11 @@ impl<'a> Prepared<'a> {
                 (p > 0.0).then(|| (wi, p, self.value(wi) / p))
             }
             Technique::Cosine => {
-                let wi = sample_cosine_hemisphere(u);
+                // u = 0 in either coordinate is the rim of the concentric disk: a horizon
+                // direction of density 0 (Sobol points reach it, with probability 2^-24). Moving
+                // such u inside by 2^-52 changes a set of measure zero and keeps every direction
+                // strictly above the horizon.
+                let wi = sample_cosine_hemisphere(u.max(DVec2::splat(f64::EPSILON)));
                 let p = cosine_hemisphere_pdf(wi);
                 match self.integrand {
                     // (cos θ/π) / (cos θ/π) = 1 exactly, the rim included as a limit.
@@ -488,6 +492,14 @@ mod tests {
                     assert_eq!(ro, Rgb::ONE);
                 }
             }
+        }
+        // Sobol points include u = 0, the rim of the concentric disk (a horizon direction, which
+        // V would call occluded): cosine draws stay strictly above the horizon.
+        let prep = Prepared::new(&Integrand::Ambient, DVec3::Z);
+        for u in [DVec2::new(0.0, 0.3), DVec2::new(0.7, 0.0), DVec2::ZERO] {
+            let (wi, p, w) = prep.draw(Technique::Cosine, u).unwrap();
+            assert!(wi.z > 0.0 && p > 0.0, "{u:?} -> {wi:?}");
+            assert_eq!(w, Rgb::ONE);
         }
         // The naive estimators are not.
         let naive = Estimator::random(Technique::UniformSphere).estimate_with(
