@@ -87,6 +87,19 @@ pub fn sibling(path: &Path, suffix: &str) -> PathBuf {
     path.with_file_name(format!("{stem}-{suffix}.{ext}"))
 }
 
+/// The sample counts where a curve's error is exactly 0, as `N ≥ 16` or `N = 4, 16`.
+fn zero_error_counts(c: &occlusion::convergence::Curve) -> Option<String> {
+    let zeros: Vec<u32> = c.rows.iter().filter(|r| r.rmse == 0.0).map(|r| r.n).collect();
+    let &first = zeros.first()?;
+    let suffix = c.rows.iter().skip_while(|r| r.n != first).all(|r| r.rmse == 0.0);
+    Some(if suffix {
+        format!("N ≥ {first}")
+    } else {
+        let list: Vec<String> = zeros.iter().map(u32::to_string).collect();
+        format!("N = {}", list.join(", "))
+    })
+}
+
 /// The log-log RMSE plot: one curve per estimator with its fitted slope, the N^-1/2 guide, and a
 /// note for every estimator whose error is exactly 0 (a log axis cannot show it).
 pub fn rmse_chart(study: &Study, estimators: &[Estimator], title: &str) -> LineChart {
@@ -103,15 +116,7 @@ pub fn rmse_chart(study: &Study, estimators: &[Estimator], title: &str) -> LineC
             ));
             continue;
         }
-        let zeros: Vec<u32> = c.rows.iter().filter(|r| r.rmse == 0.0).map(|r| r.n).collect();
-        if let Some(&first) = zeros.first() {
-            let suffix = c.rows.iter().skip_while(|r| r.n != first).all(|r| r.rmse == 0.0);
-            let which = if suffix {
-                format!("N ≥ {first}")
-            } else {
-                let list: Vec<String> = zeros.iter().map(u32::to_string).collect();
-                format!("N = {}", list.join(", "))
-            };
+        if let Some(which) = zero_error_counts(c) {
             chart = chart.note(format!(
                 "{}: error exactly 0 at {which} (not drawable on a log axis)",
                 c.estimator
@@ -235,13 +240,15 @@ pub fn study_table(study: &Study) -> String {
     for c in &study.curves {
         let first = c.rows.first().map_or(0.0, |r| r.rmse);
         let last = c.rows.last().map_or(0.0, |r| r.rmse);
-        let slope = match (c.is_exact(), c.slope()) {
-            (true, _) => "exact".to_string(),
-            (false, Some(x)) => format!("{x:+.3}"),
-            (false, None) => "-".to_string(),
+        let exact_from = c.rows.last().is_some_and(|r| r.rmse == 0.0);
+        let slope = match (c.is_exact(), exact_from, c.slope()) {
+            (true, _, _) => "exact".to_string(),
+            (false, true, _) => zero_error_counts(c).map_or("-".into(), |w| format!("0 at {w}")),
+            (false, false, Some(x)) => format!("{x:+.3}"),
+            (false, false, None) => "-".to_string(),
         };
         s.push_str(&format!(
-            "{:<28} {:>10} {:>12.3e} {:>12.3e} {:>16.3e}\n",
+            "{:<28} {:>12} {:>12.3e} {:>12.3e} {:>16.3e}\n",
             c.estimator.to_string(),
             slope,
             first,

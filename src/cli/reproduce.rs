@@ -107,10 +107,11 @@ fn convergence_section(
         .curves
         .iter()
         .filter(|c| notes_estimators.contains(&c.estimator))
-        .map(|c| match (c.is_exact(), c.slope()) {
-            (true, _) => format!("{} exact", c.estimator),
-            (false, Some(s)) => format!("{} {s:+.2}", c.estimator),
-            (false, None) => format!("{} –", c.estimator),
+        .map(|c| match (c.is_exact(), c.rows.last().is_some_and(|r| r.rmse == 0.0), c.slope()) {
+            (true, _, _) => format!("{} exact", c.estimator),
+            (false, true, _) => format!("{} exact from some N on", c.estimator),
+            (false, false, Some(s)) => format!("{} {s:+.2}", c.estimator),
+            (false, false, None) => format!("{} –", c.estimator),
         })
         .collect();
     Ok(Section {
@@ -202,8 +203,11 @@ fn ro_convergence(ctx: &Context) -> Result<Section, CliError> {
         "ro-convergence-occluded",
         "RO (n = 10) where V ≠ 1",
         "The notes' reflection occlusion ∫ (n+1)/(2π) max(R·ω,0)ⁿ V dω at normal incidence under \
-         the sphere (exact value cos^(n+1) θs = 0.2055): lobe sampling, whose estimate is the mean \
-         of V, beats the naive uniform sphere by orders of magnitude."
+         the sphere (exact value cos^(n+1) θs = 0.2055). Lobe sampling makes the estimate the mean \
+         of V, whose variance is p(1 − p) with p = RO: here the occluded cone sits right under the \
+         lobe's peak, so it gains less over the naive uniform sphere (≈ 2× in RMSE) than one might \
+         expect — its strength shows where V = 1 (exact, below) and for sharp lobes (the image \
+         grid)."
             .into(),
         "sphere-over-plane",
         "under_sphere",
