@@ -2,8 +2,9 @@
 //!
 //! `brdf` defines the [`Brdf`] trait and the models of the toolkit — [`Lambertian`],
 //! [`Phong`] (with the course notes' lobe constant `(n+1)/(2π)`, the energy-normalizing
-//! `(n+2)/(2π)` or a constant of one's own), [`ModifiedPhong`] — the sampling [`warp`]s they
-//! are built on, and [`spec`]: models described in RON, inline or in files.
+//! `(n+2)/(2π)` or a constant of one's own), [`ModifiedPhong`], [`Formula`] (f_r written as a
+//! formula string, [`models::formula`]) — the sampling [`warp`]s they are built on, and
+//! [`spec`]: models described in RON, inline or in files.
 //!
 //! # Conventions (the same in every crate of brdfkit)
 //!
@@ -58,5 +59,6 @@ pub mod warp;
 
 pub use error::BrdfError;
 pub use model::{Brdf, BrdfSample, LobeHint};
+pub use models::Formula;
 pub use models::{Lambertian, ModifiedPhong, Phong, PhongNormalization};
 pub use rgb::Rgb;

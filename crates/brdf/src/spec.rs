@@ -8,15 +8,17 @@
 //! # use brdf::Brdf;
 //! ```
 
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use crate::{Brdf, BrdfError, Lambertian, ModifiedPhong, Phong, PhongNormalization, Rgb};
+use crate::{Brdf, BrdfError, Formula, Lambertian, ModifiedPhong, Phong, PhongNormalization, Rgb};
 
 /// A model, as written in a spec: `Lambertian(albedo: 0.8)`,
 /// `Phong(exponent: 100, normalization: Energy)`,
-/// `ModifiedPhong(diffuse: 0.4, specular: 0.5, exponent: 50)`.
+/// `ModifiedPhong(diffuse: 0.4, specular: 0.5, exponent: 50)`,
+/// `Formula(f: "(n+2)/(2*pi)*max(cos_alpha,0)^n", params: {"n": 10})`.
 ///
 /// Colours are one number or three; omitted fields take the defaults listed with each variant.
 /// Unknown fields and unknown model names are errors.
@@ -52,6 +54,16 @@ pub enum ModelSpec {
         #[serde(default = "energy")]
         normalization: PhongNormalization,
     },
+    /// [`Formula`]: f_r written as a formula over the direction variables, e.g.
+    /// `Formula(f: "(n+2)/(2*pi)*max(cos_alpha,0)^n", params: {"n": 10})`; `params` defaults
+    /// to none. The syntax is described in [`crate::models::formula`].
+    Formula {
+        /// The formula.
+        f: String,
+        /// The parameters the formula uses, by name.
+        #[serde(default)]
+        params: BTreeMap<String, f64>,
+    },
 }
 
 fn white() -> Rgb {
@@ -84,6 +96,11 @@ impl ModelSpec {
             }
             ModelSpec::ModifiedPhong { diffuse, specular, exponent, normalization } => {
                 Box::new(ModifiedPhong::new(*diffuse, *specular, *exponent, *normalization)?)
+            }
+            ModelSpec::Formula { f, params } => {
+                let params: Vec<(&str, f64)> =
+                    params.iter().map(|(name, v)| (name.as_str(), *v)).collect();
+                Box::new(Formula::new(f, &params)?)
             }
         })
     }
@@ -185,6 +202,34 @@ mod tests {
             s,
             ModelSpec::ModifiedPhong { normalization: PhongNormalization::Energy, .. }
         ));
+    }
+
+    #[test]
+    fn formula_specs_parse_and_build() {
+        let s =
+            ModelSpec::parse(r#"Formula(f: "(n+2)/(2*pi)*max(cos_alpha,0)^n", params: {"n": 10})"#)
+                .unwrap();
+        let ModelSpec::Formula { f, params } = &s else { panic!("{s:?}") };
+        assert_eq!(f, "(n+2)/(2*pi)*max(cos_alpha,0)^n");
+        assert_eq!(params.get("n"), Some(&10.0));
+        assert_eq!(
+            s.build().unwrap().name(),
+            "Formula(f = \"(n+2)/(2*pi)*max(cos_alpha,0)^n\", n = 10)"
+        );
+        // `params` may be left out.
+        let m = ModelSpec::parse(r#"Formula(f: "1/pi")"#).unwrap().build().unwrap();
+        assert_eq!(m.name(), "Formula(f = \"1/pi\")");
+        // Formula errors come through the spec with their position and names.
+        let e = load_model(r#"Formula(f: "2*max(cos_alpha,,0)")"#).err().unwrap().to_string();
+        assert!(e.contains("at character 17"), "{e}");
+        let e = load_model(r#"Formula(f: "max(cos_alpha,0)^n")"#).err().unwrap().to_string();
+        assert!(e.contains("unknown name `n`"), "{e}");
+        let e = load_model(r#"Formula(f: "2", params: {"n": 1})"#).err().unwrap().to_string();
+        assert!(e.contains("parameter `n` declared but not used"), "{e}");
+        let e = load_model(r#"Formula(f: "n", params: {"n": NaN})"#).err().unwrap().to_string();
+        assert!(e.contains("parameter `n` = NaN"), "{e}");
+        let e = load_model(r#"Formula(formula: "n")"#).err().unwrap().to_string();
+        assert!(e.contains("formula") && e.contains("line 1"), "{e}");
     }
 
     #[test]
