@@ -5,7 +5,7 @@ use glam::DVec3;
 
 use super::functions::{Func1, Func2};
 use super::parser::Node;
-use super::variables::{VARIABLE_COUNT, Variable, half_vector};
+use super::variables::{Variable, half_vector};
 
 /// One instruction of the postfix program.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -92,10 +92,6 @@ impl Program {
     #[inline]
     fn run<const N: usize>(&self, wi: DVec3, wo: DVec3, params: &[f64]) -> f64 {
         let h = if self.needs_half_vector { half_vector(wi, wo) } else { DVec3::ZERO };
-        let mut vars = [0.0; VARIABLE_COUNT];
-        for &v in &self.variables {
-            vars[v as usize] = v.value(wi, wo, h);
-        }
         let mut stack = [0.0_f64; N];
         let mut top = 0; // number of values on the stack
         for instr in &self.code {
@@ -105,7 +101,7 @@ impl Program {
                     top += 1;
                 }
                 Instr::Var(v) => {
-                    stack[top] = vars[v as usize];
+                    stack[top] = v.value(wi, wo, h);
                     top += 1;
                 }
                 Instr::Param(k) => {

@@ -57,10 +57,6 @@ pub enum Variable {
     CosThetaD,
 }
 
-/// The values of a formula's direction variables are computed once per evaluation into an
-/// array indexed by `Variable as usize`.
-pub(crate) const VARIABLE_COUNT: usize = Variable::ALL.len();
-
 impl Variable {
     /// Every variable, in the order of the table above.
     pub const ALL: [Variable; 15] = [
@@ -129,7 +125,7 @@ impl Variable {
 
     /// The variable's value for the pair `(wi, wo)`; `h` is the normalized half vector (only
     /// read by the variables for which [`Variable::needs_half_vector`] is true).
-    #[inline]
+    #[inline(always)]
     pub(crate) fn value(self, wi: DVec3, wo: DVec3, h: DVec3) -> f64 {
         match self {
             Variable::CosThetaI | Variable::WiZ => wi.z,
