@@ -107,6 +107,11 @@ pub(crate) const FUNCTIONS: [(&str, Function); 14] = [
     ("abs", Function::Unary(Func1::Abs)),
 ];
 
+/// The names of the functions, in the order of the documentation.
+pub fn function_names() -> impl Iterator<Item = &'static str> {
+    FUNCTIONS.iter().map(|(name, _)| *name)
+}
+
 /// The function called `name`.
 pub(crate) fn function(name: &str) -> Option<Function> {
     FUNCTIONS.iter().find(|(n, _)| *n == name).map(|(_, f)| *f)

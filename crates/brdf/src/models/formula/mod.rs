@@ -89,5 +89,6 @@ mod variables;
 mod tests;
 
 pub use expr::{BoundFormula, FormulaExpr};
+pub use functions::function_names;
 pub use model::Formula;
 pub use variables::Variable;

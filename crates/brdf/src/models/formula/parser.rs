@@ -149,7 +149,7 @@ impl<'a> Parser<'_, 'a> {
                 self.enter(t.pos)?;
                 let inner = self.expr()?;
                 self.depth -= 1;
-                self.close(t, "`(`")?;
+                self.close(t, None)?;
                 Ok(inner)
             }
             Kind::Name(name) => self.name(t, name),
@@ -160,18 +160,20 @@ impl<'a> Parser<'_, 'a> {
         }
     }
 
-    /// Expects the `)` that closes `open` (described as `what`).
-    fn close(&mut self, open: Token<'a>, what: &str) -> Result<(), ParseError> {
+    /// Expects the `)` that closes `open`, the `(` of a group or of the call of `function`.
+    fn close(&mut self, open: Token<'a>, function: Option<&str>) -> Result<(), ParseError> {
         let t = self.bump();
         if t.kind == Kind::Close {
             return Ok(());
         }
-        let expected =
-            if what.starts_with("`(") { "an operator or `)`" } else { "an operator, `,` or `)`" };
+        let (expected, of) = match function {
+            None => ("an operator or `)`", String::new()),
+            Some(name) => ("an operator, `,` or `)`", format!(" of `{name}`")),
+        };
         Err((
             t.pos,
             format!(
-                "expected {expected} to close the {what} at character {}, found {}",
+                "expected {expected} to close the `(`{of} at character {}, found {}",
                 open.pos,
                 t.describe()
             ),
@@ -205,7 +207,7 @@ impl<'a> Parser<'_, 'a> {
             args.push(self.expr()?);
         }
         self.depth -= 1;
-        self.close(open, &format!("arguments of `{name}(`"))?;
+        self.close(open, Some(name))?;
         if args.len() != f.arity() {
             let plural = if f.arity() == 1 { "argument" } else { "arguments" };
             return Err((

@@ -314,7 +314,7 @@ fn parse_errors_name_the_position_and_what_was_expected() {
     let e = error("(1+2", &[]);
     assert!(e.contains("at character 5: expected an operator or `)` to close the `(` at character 1, found the end of the formula"), "{e}");
     let e = error("max(1, 2", &[]);
-    assert!(e.contains("at character 9: expected an operator, `,` or `)` to close the arguments of `max(` at character 4"), "{e}");
+    assert!(e.contains("at character 9: expected an operator, `,` or `)` to close the `(` of `max` at character 4, found the end of the formula"), "{e}");
     let e = error("1+2)", &[]);
     assert!(e.contains("at character 4: `)` has no matching `(`"), "{e}");
     let e = error("2 x", &["x"]);
@@ -430,6 +430,12 @@ fn names_show_the_formula_and_its_parameters() {
     assert_eq!(e.text(), "a*wi_z + b");
     assert_eq!(e.eval(DVec3::Z, DVec3::Z, &[1.0, 2.0]), 3.0);
     assert!(e.uses(Variable::WiZ) && !e.uses(Variable::WoZ));
+    for v in Variable::ALL {
+        assert_eq!(Variable::from_name(v.name()), Some(v));
+        assert!(!v.definition().is_empty());
+    }
+    assert_eq!(function_names().count(), 14);
+    assert!(function_names().all(|f| error(f, &[]).contains("is a function")));
 }
 
 /// The albedo ρ(wo) of any BRDF by stratified cosine-weighted integration (k×k cell centres).

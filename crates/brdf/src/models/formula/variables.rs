@@ -98,6 +98,29 @@ impl Variable {
         }
     }
 
+    /// Its definition in words, e.g. for a command's help text.
+    pub const fn definition(self) -> &'static str {
+        match self {
+            Variable::CosThetaI => "cos θ of wi: wi.z",
+            Variable::CosThetaO => "cos θ of wo: wo.z",
+            Variable::ThetaI => "θ of wi in [0, π], from the normal +z",
+            Variable::ThetaO => "θ of wo in [0, π], from the normal +z",
+            Variable::PhiI => "φ of wi in [0, 2π), from +x towards +y",
+            Variable::PhiO => "φ of wo in [0, 2π), from +x towards +y",
+            Variable::WiX => "x component of wi",
+            Variable::WiY => "y component of wi",
+            Variable::WiZ => "z component of wi",
+            Variable::WoX => "x component of wo",
+            Variable::WoY => "y component of wo",
+            Variable::WoZ => "z component of wo",
+            Variable::CosAlpha => {
+                "R·wi, R = (−wo.x, −wo.y, wo.z) the mirror of wo about the normal"
+            }
+            Variable::CosThetaH => "n·h = h.z, h = (wi + wo)/‖wi + wo‖ the half vector",
+            Variable::CosThetaD => "wi·h, h the half vector",
+        }
+    }
+
     /// The variable called `name` in formulas.
     pub fn from_name(name: &str) -> Option<Variable> {
         Variable::ALL.into_iter().find(|v| v.name() == name)
