@@ -4,7 +4,7 @@
 use std::f64::consts::TAU;
 
 use brdf::geometry::direction_from_cos_theta;
-use brdf::{Brdf, Lambertian, ModifiedPhong, Phong, PhongNormalization, Rgb};
+use brdf::{Brdf, Formula, Lambertian, ModifiedPhong, Phong, PhongNormalization, Rgb};
 use glam::{DVec2, DVec3};
 use proptest::prelude::*;
 
@@ -46,9 +46,13 @@ fn normalization() -> impl Strategy<Value = PhongNormalization> {
     ]
 }
 
-/// Every analytic model, with random parameters.
+/// Every analytic model, with random parameters (formulas: reciprocal ones only).
 fn model() -> impl Strategy<Value = Box<dyn Brdf>> {
     prop_oneof![
+        (0.0f64..500.0).prop_map(|n| {
+            let f = "(n+2)/(2*pi) * max(cos_alpha, 0)^n + 0.1*cos_theta_h^2";
+            Box::new(Formula::new(f, &[("n", n)]).unwrap()) as Box<dyn Brdf>
+        }),
         colour().prop_map(|c| Box::new(Lambertian::new(c).unwrap()) as Box<dyn Brdf>),
         (exponent(), colour(), normalization())
             .prop_map(|(n, ks, norm)| Box::new(Phong::new(n, ks, norm).unwrap()) as Box<dyn Brdf>),
