@@ -2,7 +2,8 @@
 //!
 //! `brdf` defines the [`Brdf`] trait and the models of the toolkit — [`Lambertian`],
 //! [`Phong`] (with the course notes' lobe constant `(n+1)/(2π)`, the energy-normalizing
-//! `(n+2)/(2π)` or a constant of one's own), [`ModifiedPhong`] — the sampling [`warp`]s they
+//! `(n+2)/(2π)` or a constant of one's own), [`ModifiedPhong`], [`Table`] (tabulated f_r on a
+//! regular grid, [`models::table`]) — the sampling [`warp`]s they
 //! are built on, and [`spec`]: models described in RON, inline or in files.
 //!
 //! # Conventions (the same in every crate of brdfkit)
@@ -58,5 +59,5 @@ pub mod warp;
 
 pub use error::BrdfError;
 pub use model::{Brdf, BrdfSample, LobeHint};
-pub use models::{Lambertian, ModifiedPhong, Phong, PhongNormalization};
+pub use models::{Lambertian, ModifiedPhong, Phong, PhongNormalization, Table};
 pub use rgb::Rgb;
