@@ -74,10 +74,10 @@ fn to_header(table: &Table) -> Vec<u8> {
     let layout = if grid.layout.is_isotropic() { LAYOUT_ISOTROPIC } else { LAYOUT_FULL };
     h.extend_from_slice(&layout.to_le_bytes());
     h.extend_from_slice(&(grid.channels as u32).to_le_bytes());
-    for axis in &grid.axes {
+    for axis in grid.axes() {
         h.extend_from_slice(&(axis.nodes as u32).to_le_bytes());
     }
-    for axis in &grid.axes {
+    for axis in grid.axes() {
         for end in axis.kind.range() {
             h.extend_from_slice(&end.to_le_bytes());
         }
@@ -176,7 +176,7 @@ pub fn from_bytes(bytes: &[u8], path: &Path) -> Result<Table, BrdfError> {
     let layout = Layout::from_counts(isotropic, &counts)
         .map_err(|m| r.error(counts_at, format!("node counts {counts:?}: {m}")))?;
     let grid = Grid::new(layout, channels.count()).map_err(|m| r.error(counts_at, m))?;
-    for (axis, name) in grid.axes.iter().zip(layout.axis_names()) {
+    for (axis, name) in grid.axes().iter().zip(layout.axis_names()) {
         for (end, expect) in ["lower", "upper"].into_iter().zip(axis.kind.range()) {
             let (at, v) = r.f64("the axis ranges")?;
             if v.to_bits() != expect.to_bits() {

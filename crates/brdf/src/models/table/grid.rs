@@ -213,6 +213,8 @@ pub(crate) struct Axis {
     /// Distance between nodes, in radians.
     pub step: f64,
     inv_step: f64,
+    /// The index of the last cell.
+    last_cell: usize,
 }
 
 /// Where an angle falls on an axis: the nodes on either side and the fraction between them.
@@ -232,15 +234,16 @@ impl Axis {
             AxisKind::Polar => FRAC_PI_2 / (nodes - 1) as f64,
             AxisKind::Azimuthal => TAU / nodes as f64,
         };
-        Axis { kind, nodes, step, inv_step: step.recip() }
+        let cells = match kind {
+            AxisKind::Polar => nodes - 1,
+            AxisKind::Azimuthal => nodes,
+        };
+        Axis { kind, nodes, step, inv_step: step.recip(), last_cell: cells - 1 }
     }
 
     /// The number of cells: `n − 1` (polar) or `n` (azimuthal).
     pub fn cells(&self) -> usize {
-        match self.kind {
-            AxisKind::Polar => self.nodes - 1,
-            AxisKind::Azimuthal => self.nodes,
-        }
+        self.last_cell + 1
     }
 
     /// The angle of node `k`.
@@ -258,8 +261,7 @@ impl Axis {
     pub fn locate(&self, x: f64) -> Location {
         let s = x * self.inv_step;
         // `as usize` saturates: negative and NaN give 0.
-        let last = self.cells() - 1;
-        let cell = (s as usize).min(last);
+        let cell = (s as usize).min(self.last_cell);
         let t = (s - cell as f64).clamp(0.0, 1.0);
         let upper = if cell + 1 == self.nodes { 0 } else { cell + 1 };
         Location { cell, upper, t }
@@ -267,13 +269,19 @@ impl Axis {
 }
 
 /// The grid of a table: its layout, channels, axes and strides.
+///
+/// Axes and strides live in fixed arrays of 4 (the isotropic layout uses the first 3) so that
+/// lookups index them without indirection; [`Grid::axes`] and [`Grid::strides`] are the used
+/// part as slices.
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) struct Grid {
     pub layout: Layout,
     pub channels: usize,
-    pub axes: Vec<Axis>,
+    /// Number of axes: 4 (full) or 3 (isotropic).
+    dims: usize,
+    axes: [Axis; 4],
     /// Stride of each axis in the flat data array (in values, channels included).
-    pub strides: Vec<usize>,
+    strides: [usize; 4],
     /// Total number of values.
     pub len: usize,
 }
@@ -284,32 +292,54 @@ impl Grid {
             return Err(format!("`channels` = {channels}: must be 1 (grey) or 3 (RGB)"));
         }
         let len = layout.validate(channels)?;
-        let axes: Vec<Axis> = layout
-            .node_counts()
-            .iter()
-            .zip(layout.axis_kinds())
-            .map(|(&n, &kind)| Axis::new(kind, n))
-            .collect();
-        let mut strides = vec![0; axes.len()];
+        let counts = layout.node_counts();
+        let dims = counts.len();
+        let mut axes = [Axis::new(AxisKind::Azimuthal, 1); 4];
+        for ((axis, &n), &kind) in axes.iter_mut().zip(&counts).zip(layout.axis_kinds()) {
+            *axis = Axis::new(kind, n);
+        }
+        let mut strides = [0; 4];
         let mut stride = channels;
-        for (s, axis) in strides.iter_mut().zip(&axes).rev() {
+        for (s, axis) in strides[..dims].iter_mut().zip(&axes).rev() {
             *s = stride;
             stride *= axis.nodes;
         }
-        Ok(Grid { layout, channels, axes, strides, len })
+        Ok(Grid { layout, channels, dims, axes, strides, len })
+    }
+
+    /// The axes in storage order.
+    pub fn axes(&self) -> &[Axis] {
+        &self.axes[..self.dims]
+    }
+
+    /// The stride of each axis in storage order.
+    pub fn strides(&self) -> &[usize] {
+        &self.strides[..self.dims]
+    }
+
+    /// Axis `d` (storage order; `d < 4`).
+    #[inline(always)]
+    pub fn axis(&self, d: usize) -> &Axis {
+        &self.axes[d]
+    }
+
+    /// The stride of axis `d` (0 for the unused fourth axis of the isotropic layout).
+    #[inline(always)]
+    pub fn stride(&self, d: usize) -> usize {
+        self.strides[d]
     }
 
     /// The flat index of the first channel of the node with indices `idx`.
     pub fn offset(&self, idx: &[usize]) -> usize {
-        idx.iter().zip(&self.strides).map(|(i, s)| i * s).sum()
+        idx.iter().zip(self.strides()).map(|(i, s)| i * s).sum()
     }
 
     /// The node indices and channel of the flat index `k`.
     pub fn unflatten(&self, mut k: usize) -> (Vec<usize>, usize) {
         let channel = k % self.channels;
         k /= self.channels;
-        let mut idx = vec![0; self.axes.len()];
-        for (i, axis) in idx.iter_mut().zip(&self.axes).rev() {
+        let mut idx = vec![0; self.dims];
+        for (i, axis) in idx.iter_mut().zip(self.axes()).rev() {
             *i = k % axis.nodes;
             k /= axis.nodes;
         }
@@ -322,7 +352,7 @@ impl Grid {
         let (idx, channel) = self.unflatten(k);
         let mut parts: Vec<String> = idx
             .iter()
-            .zip(&self.axes)
+            .zip(self.axes())
             .zip(self.layout.axis_names())
             .map(|((&i, axis), name)| {
                 // Rounded to 10⁻⁹ degree so that 216° does not print as 216.00000000000003°.

@@ -97,7 +97,6 @@ pub use tabulate::Deviation;
 
 use self::grid::Grid;
 use self::sampling::Sampler;
-use crate::geometry::azimuth;
 use crate::{Brdf, BrdfError, BrdfSample, Rgb};
 
 /// The largest magnitude a table entry may have (10¹⁰⁰ sr⁻¹): far beyond any reflectance, and
@@ -201,7 +200,7 @@ impl Table {
 
     /// The angle of node `k` on axis `axis` (storage order), in radians; `None` out of range.
     pub fn node_angle(&self, axis: usize, k: usize) -> Option<f64> {
-        let a = self.grid.axes.get(axis)?;
+        let a = self.grid.axes().get(axis)?;
         (k < a.nodes).then(|| a.node(k))
     }
 
@@ -307,9 +306,14 @@ impl Brdf for Table {
         }
         let o = self.grid.locate_outgoing(wo);
         let (sin_theta, cos_theta, phi) = self.sampler.sample(&o, u);
-        // The isotropic sampler draws Δφ = φi − φo.
-        let phi_i = if self.grid.layout.is_isotropic() { azimuth(wo) + phi } else { phi };
-        let (sin_phi, cos_phi) = phi_i.sin_cos();
+        let (mut sin_phi, mut cos_phi) = phi.sin_cos();
+        if self.grid.layout.is_isotropic() {
+            // The isotropic sampler draws Δφ = φi − φo: rotate by φo, whose cosine and sine
+            // are those of wo's projection (φo = 0 on the normal, the azimuth convention).
+            let r = wo.x.hypot(wo.y);
+            let (c, s) = if r > 0.0 { (wo.x / r, wo.y / r) } else { (1.0, 0.0) };
+            (sin_phi, cos_phi) = (s * cos_phi + c * sin_phi, c * cos_phi - s * sin_phi);
+        }
         let wi = DVec3::new(sin_theta * cos_phi, sin_theta * sin_phi, cos_theta);
         if wi.z <= 0.0 {
             return None;

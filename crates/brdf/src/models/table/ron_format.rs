@@ -121,7 +121,7 @@ pub fn to_string(table: &Table) -> String {
          source: {source},\n    data: [\n",
         grid.channels
     );
-    let row = grid.strides[grid.axes.len() - 2];
+    let row = grid.strides()[grid.axes().len() - 2];
     for (r, values) in table.data.chunks(row).enumerate() {
         let label = grid.describe_index(r * row);
         // Drop the last axis and the channel: the row spans them.

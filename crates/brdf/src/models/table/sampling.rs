@@ -63,8 +63,9 @@ pub(crate) struct Sampler {
     cos2: Vec<f64>,
     /// `2 I_p` per incident θ cell.
     two_i: Vec<f64>,
-    /// `Δθ / I_p` per incident θ cell: solid-angle pdf = (Piecewise2D density) · this · cos θ.
-    pdf_scale: Vec<f64>,
+    /// Per outgoing cell and incident cell, `(Piecewise2D density of the cell) · Δθ / I_p`: the
+    /// solid-angle pdf is this times cos θi. Same indexing as `dists` × (θ cells · φ cells).
+    pdf_table: Vec<f64>,
 }
 
 /// The scalar a node contributes to the sampling weights: the mean of its channels, each
@@ -79,10 +80,10 @@ impl Sampler {
         let iso = grid.layout.is_isotropic();
         // Storage axes: full (θi, φi, θo, φo), isotropic (θi, θo, Δφ).
         let (theta, phi) =
-            if iso { (grid.axes[0], grid.axes[2]) } else { (grid.axes[0], grid.axes[1]) };
+            if iso { (grid.axes()[0], grid.axes()[2]) } else { (grid.axes()[0], grid.axes()[1]) };
         let (theta_o, phi_o) =
-            if iso { (grid.axes[1], None) } else { (grid.axes[2], Some(grid.axes[3])) };
-        let node_stride = |d: usize| grid.strides[d] / grid.channels;
+            if iso { (grid.axes()[1], None) } else { (grid.axes()[2], Some(grid.axes()[3])) };
+        let node_stride = |d: usize| grid.strides()[d] / grid.channels;
 
         let sin2: Vec<f64> = (0..theta.nodes).map(|k| theta.node(k).sin().powi(2)).collect();
         let cos2: Vec<f64> = (0..theta.nodes).map(|k| theta.node(k).cos().powi(2)).collect();
@@ -93,10 +94,12 @@ impl Sampler {
             })
             .collect();
         let pdf_scale: Vec<f64> = two_i.iter().map(|&t| 2.0 * theta.step / t).collect();
+        let incident_cells = theta.cells() * phi.cells();
 
         let (n_ti, n_pi) = (theta.nodes, phi.nodes);
         let phi_o_cells = phi_o.map_or(1, |a| a.cells());
         let mut dists = Vec::with_capacity(theta_o.cells() * phi_o_cells);
+        let mut pdf_table = Vec::with_capacity(theta_o.cells() * phi_o_cells * incident_cells);
         // Sum over the outgoing corners of the scalar, for every incident node.
         let mut corner_sum = vec![0.0; n_ti * n_pi];
         let mut func = vec![0.0; theta.cells() * phi.cells()];
@@ -136,26 +139,37 @@ impl Sampler {
                         func[p * phi.cells() + q] = sum * scale;
                     }
                 }
-                dists.push(Piecewise2D::new(
+                let dist = Piecewise2D::new(
                     &func,
                     phi.cells(),
                     theta.cells(),
                     phi.kind.range(),
                     theta.kind.range(),
-                )?);
+                )?;
+                // The density of each cell, read back from the distribution itself at the
+                // cell's centre (never on a boundary), so that `pdf` is exactly the density
+                // `sample` draws with.
+                for (p, scale) in pdf_scale.iter().enumerate() {
+                    for q in 0..phi.cells() {
+                        let centre =
+                            DVec2::new((q as f64 + 0.5) * phi.step, (p as f64 + 0.5) * theta.step);
+                        pdf_table.push(dist.pdf(centre) * scale);
+                    }
+                }
+                dists.push(dist);
             }
         }
-        Ok(Sampler { dists, theta, phi, phi_o_cells, sin2, cos2, two_i, pdf_scale })
+        Ok(Sampler { dists, theta, phi, phi_o_cells, sin2, cos2, two_i, pdf_table })
     }
 
-    fn distribution(&self, o: &Outgoing) -> &Piecewise2D {
-        &self.dists[o.locs[0].cell * self.phi_o_cells + o.locs[1].cell]
+    fn outgoing_index(&self, o: &Outgoing) -> usize {
+        o.locs[0].cell * self.phi_o_cells + o.locs[1].cell
     }
 
     /// Draws the incident direction's θ (as `sin θ`, `cos θ`) and φ coordinate (φi, or Δφ in
     /// the isotropic layout) for the outgoing cell `o`.
     pub fn sample(&self, o: &Outgoing, u: DVec2) -> (f64, f64, f64) {
-        let (p, _) = self.distribution(o).sample(u);
+        let (p, _) = self.dists[self.outgoing_index(o)].sample(u);
         // p.y is uniform inside the chosen θ row; re-map it so that sin²θ is uniform instead.
         // The map is continuous across rows, so a draw on a row boundary is the same point
         // whichever row it is attributed to.
@@ -175,12 +189,11 @@ impl Sampler {
     }
 
     /// The solid-angle density of [`Sampler::sample`] at the located incident direction.
+    #[inline]
     pub fn pdf(&self, i: &Incident, o: &Outgoing, cos_theta_i: f64) -> f64 {
-        let (p, q) = (i.locs[0].cell, i.locs[1].cell);
-        // Query the step function at the centre of the cell (never on a boundary).
-        let centre =
-            DVec2::new((q as f64 + 0.5) * self.phi.step, (p as f64 + 0.5) * self.theta.step);
-        self.distribution(o).pdf(centre) * self.pdf_scale[p] * cos_theta_i
+        let cells = self.theta.cells() * self.phi.cells();
+        let cell = i.locs[0].cell * self.phi.cells() + i.locs[1].cell;
+        self.pdf_table[self.outgoing_index(o) * cells + cell] * cos_theta_i
     }
 }
 

@@ -83,10 +83,10 @@ impl Table {
         let nodes = grid.len / grid.channels;
         let report_every = (nodes / 200).max(1);
         let mut data = Vec::with_capacity(grid.len);
-        let mut angles = vec![0.0; grid.axes.len()];
+        let mut angles = vec![0.0; grid.axes().len()];
         for n in 0..nodes {
             let (idx, _) = grid.unflatten(n * grid.channels);
-            for ((a, axis), &k) in angles.iter_mut().zip(&grid.axes).zip(&idx) {
+            for ((a, axis), &k) in angles.iter_mut().zip(grid.axes()).zip(&idx) {
                 *a = axis.node(k);
             }
             let (wi, wo) = directions(&layout, &angles);
@@ -113,7 +113,7 @@ impl Table {
     /// of each θ and φ cell), where multilinear interpolation is furthest from the nodes.
     pub fn deviation_from(&self, model: &dyn Brdf) -> Deviation {
         let layout = self.grid.layout;
-        let axes = &self.grid.axes;
+        let axes = self.grid.axes();
         let cells: Vec<usize> = axes.iter().map(|a| a.cells()).collect();
         let total: usize = cells.iter().product();
         let mut dev =
@@ -149,8 +149,8 @@ impl Table {
 
     /// The value at the node with indices `idx` (storage order), or `None` if out of range.
     pub fn node_value(&self, idx: &[usize]) -> Option<Rgb> {
-        if idx.len() != self.grid.axes.len()
-            || idx.iter().zip(&self.grid.axes).any(|(&i, a)| i >= a.nodes)
+        if idx.len() != self.grid.axes().len()
+            || idx.iter().zip(self.grid.axes()).any(|(&i, a)| i >= a.nodes)
         {
             return None;
         }
