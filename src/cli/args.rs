@@ -43,9 +43,15 @@ impl AnglePair {
     }
 }
 
-/// Loads the MODEL argument.
+/// Loads the MODEL argument, printing on stderr what the user should know about it (e.g. the
+/// negative entries of a table).
 pub fn load_model(arg: &str) -> Result<Box<dyn brdf::Brdf>, CliError> {
-    Ok(brdf::spec::load_model(arg)?)
+    Ok(brdf::spec::load_model_noting(arg, &mut |note| warn(&note))?)
+}
+
+/// Prints a warning on stderr: one line, `brdfkit: warning: …`.
+pub fn warn(message: &str) {
+    eprintln!("brdfkit: warning: {message}");
 }
 
 /// A direction as JSON: its angles in degrees and its vector.

@@ -3,6 +3,7 @@
 pub mod args;
 mod eval;
 mod sample;
+mod tabulate;
 
 use std::process::ExitCode;
 
@@ -23,6 +24,7 @@ pub struct Cli {
 enum Command {
     Eval(eval::EvalArgs),
     Sample(sample::SampleArgs),
+    Tabulate(tabulate::TabulateArgs),
 }
 
 /// Runs one command line.
@@ -30,6 +32,7 @@ pub fn run(cli: Cli) -> Result<ExitCode, CliError> {
     match cli.command {
         Command::Eval(a) => eval::run(a),
         Command::Sample(a) => sample::run(a),
+        Command::Tabulate(a) => tabulate::run(a),
     }
 }
 

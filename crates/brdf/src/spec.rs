@@ -12,11 +12,13 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use crate::{Brdf, BrdfError, Lambertian, ModifiedPhong, Phong, PhongNormalization, Rgb};
+use crate::models::table::ron_format::looks_like_table;
+use crate::{Brdf, BrdfError, Lambertian, ModifiedPhong, Phong, PhongNormalization, Rgb, Table};
 
 /// A model, as written in a spec: `Lambertian(albedo: 0.8)`,
 /// `Phong(exponent: 100, normalization: Energy)`,
-/// `ModifiedPhong(diffuse: 0.4, specular: 0.5, exponent: 50)`.
+/// `ModifiedPhong(diffuse: 0.4, specular: 0.5, exponent: 50)`,
+/// `Table(path: "data/tables/phong10.ron")`.
 ///
 /// Colours are one number or three; omitted fields take the defaults listed with each variant.
 /// Unknown fields and unknown model names are errors.
@@ -52,6 +54,12 @@ pub enum ModelSpec {
         #[serde(default = "energy")]
         normalization: PhongNormalization,
     },
+    /// A [`Table`] read from a file (`.ron` or `.bin`); a relative path is taken relative to
+    /// the directory of the spec file (the current directory for an inline spec).
+    Table {
+        /// The table file.
+        path: PathBuf,
+    },
 }
 
 fn white() -> Rgb {
@@ -76,7 +84,7 @@ impl ModelSpec {
 
     /// Builds the model; relative paths inside the spec are taken relative to `base_dir` (the
     /// directory of the spec file).
-    pub fn build_in(&self, _base_dir: &Path) -> Result<Box<dyn Brdf>, BrdfError> {
+    pub fn build_in(&self, base_dir: &Path) -> Result<Box<dyn Brdf>, BrdfError> {
         Ok(match self {
             ModelSpec::Lambertian { albedo } => Box::new(Lambertian::new(*albedo)?),
             ModelSpec::Phong { exponent, specular, normalization } => {
@@ -85,6 +93,7 @@ impl ModelSpec {
             ModelSpec::ModifiedPhong { diffuse, specular, exponent, normalization } => {
                 Box::new(ModifiedPhong::new(*diffuse, *specular, *exponent, *normalization)?)
             }
+            ModelSpec::Table { path } => Box::new(Table::load(&base_dir.join(path))?),
         })
     }
 }
@@ -104,8 +113,8 @@ pub(crate) fn parse_ron<T: serde::de::DeserializeOwned>(
         })
 }
 
-/// Loads a model from a command-line argument: the path of a file (a `.ron` spec), or else an
-/// inline RON spec.
+/// Loads a model from a command-line argument: the path of a file (a `.ron` spec or table, a
+/// `.bin` table), or else an inline RON spec.
 ///
 /// ```
 /// let m = brdf::spec::load_model("Lambertian(albedo: (0.8, 0.5, 0.2))").unwrap();
@@ -114,9 +123,19 @@ pub(crate) fn parse_ron<T: serde::de::DeserializeOwned>(
 /// # use brdf::Brdf;
 /// ```
 pub fn load_model(arg: &str) -> Result<Box<dyn Brdf>, BrdfError> {
+    load_model_noting(arg, &mut |_| {})
+}
+
+/// [`load_model`], telling `note` what a user should know about the loaded model that is not
+/// an error — today, that a table holds negative entries (loaded as they are, see
+/// [`crate::models::table`]). The command line prints each note as a warning.
+pub fn load_model_noting(
+    arg: &str,
+    note: &mut dyn FnMut(String),
+) -> Result<Box<dyn Brdf>, BrdfError> {
     let path = Path::new(arg);
     if path.is_file() {
-        return load_model_file(path);
+        return load_model_file_noting(path, note);
     }
     let looks_like_path = !arg.contains('(') && (arg.contains('/') || arg.contains('.'));
     if looks_like_path {
@@ -125,23 +144,68 @@ pub fn load_model(arg: &str) -> Result<Box<dyn Brdf>, BrdfError> {
             std::io::Error::new(std::io::ErrorKind::NotFound, "no such file"),
         ));
     }
-    ModelSpec::parse(arg)?.build()
+    build_noting(&ModelSpec::parse(arg)?, Path::new("."), note)
 }
 
-/// Loads a model from a file, chosen by its extension.
+/// Loads a model from a file, chosen by its extension: `.ron` is a table when its top-level
+/// value is `BrdfTable(...)` ([`looks_like_table`]) and a [`ModelSpec`] otherwise; `.bin` is a
+/// binary table.
 pub fn load_model_file(path: &Path) -> Result<Box<dyn Brdf>, BrdfError> {
+    load_model_file_noting(path, &mut |_| {})
+}
+
+fn load_model_file_noting(
+    path: &Path,
+    note: &mut dyn FnMut(String),
+) -> Result<Box<dyn Brdf>, BrdfError> {
     let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
     match ext.as_str() {
         "ron" => {
             let text = std::fs::read_to_string(path).map_err(|e| BrdfError::io(path, e))?;
+            if looks_like_table(&text) {
+                let table = crate::models::table::ron_format::from_str(&text, path)?;
+                return Ok(noted_table(table, path, note));
+            }
             let spec: ModelSpec = parse_ron(&text, &path.display().to_string())?;
-            spec.build_in(&base_dir_of(path))
+            build_noting(&spec, &base_dir_of(path), note)
         }
+        "bin" => Ok(noted_table(Table::load(path)?, path, note)),
         _ => Err(BrdfError::format(
             path,
-            format!("unknown model file extension `.{ext}` (expected .ron)"),
+            format!(
+                "unknown model file extension `.{ext}` (expected .ron for a spec or a table, \
+                 .bin for a binary table)"
+            ),
         )),
     }
+}
+
+/// [`ModelSpec::build_in`], with the notes of [`load_model_noting`].
+fn build_noting(
+    spec: &ModelSpec,
+    base_dir: &Path,
+    note: &mut dyn FnMut(String),
+) -> Result<Box<dyn Brdf>, BrdfError> {
+    match spec {
+        ModelSpec::Table { path } => {
+            let path = base_dir.join(path);
+            Ok(noted_table(Table::load(&path)?, &path, note))
+        }
+        other => other.build_in(base_dir),
+    }
+}
+
+fn noted_table(table: Table, path: &Path, note: &mut dyn FnMut(String)) -> Box<dyn Brdf> {
+    let n = table.negative_entries();
+    if n > 0 {
+        note(format!(
+            "{}: {n} of {} table entries are negative; they are kept as they are (a positivity \
+             check will report them) and count as 0 in the sampling weights",
+            path.display(),
+            table.values().len()
+        ));
+    }
+    Box::new(table)
 }
 
 /// The directory against which paths in the spec file `path` are resolved.
@@ -198,5 +262,67 @@ mod tests {
         assert!(e.to_string().contains("exponent"), "{e}");
         let e = load_model("data/models/missing.ron").err().unwrap().to_string();
         assert!(e.contains("missing.ron"), "{e}");
+    }
+
+    /// A small table written to `dir` as `name`, with one negative entry.
+    fn write_table(dir: &Path, name: &str) -> Table {
+        use crate::models::table::{Channels, Layout};
+        let mut data: Vec<f64> = (0..2 * 2 * 3).map(|k| 0.1 + 0.01 * k as f64).collect();
+        data[7] = -0.05;
+        let layout = Layout::Isotropic { theta_i: 2, theta_o: 2, delta_phi: 3 };
+        let t = Table::new(layout, Channels::Grey, data, "hand made").unwrap();
+        t.write(&dir.join(name)).unwrap();
+        t
+    }
+
+    #[test]
+    fn table_specs_resolve_paths_against_the_spec_file() {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::create_dir_all(dir.path().join("models")).unwrap();
+        std::fs::create_dir_all(dir.path().join("tables")).unwrap();
+        let table = write_table(&dir.path().join("tables"), "t.bin");
+        assert_eq!(
+            ModelSpec::parse(r#"Table(path: "../tables/t.bin")"#).unwrap(),
+            ModelSpec::Table { path: "../tables/t.bin".into() }
+        );
+        let spec = dir.path().join("models/t-spec.ron");
+        std::fs::write(&spec, "// a table by reference\nTable(path: \"../tables/t.bin\")").unwrap();
+        let mut notes = Vec::new();
+        let m = load_model_noting(spec.to_str().unwrap(), &mut |n| notes.push(n)).unwrap();
+        assert_eq!(m.name(), table.name());
+        assert_eq!(notes.len(), 1);
+        assert!(notes[0].contains("1 of 12 table entries are negative"), "{}", notes[0]);
+        // Relative to the current directory for an inline spec: the same path fails here.
+        let e = load_model(r#"Table(path: "../tables/t.bin")"#).err().unwrap().to_string();
+        assert!(e.contains("../tables/t.bin"), "{e}");
+        let e = load_model(r#"Table(path: "t.ron", extra: 1)"#).err().unwrap().to_string();
+        assert!(e.contains("extra"), "{e}");
+    }
+
+    #[test]
+    fn table_files_load_directly_and_are_told_apart_from_specs() {
+        let dir = tempfile::tempdir().unwrap();
+        let table = write_table(dir.path(), "t.ron");
+        write_table(dir.path(), "t.bin");
+        for name in ["t.ron", "t.bin"] {
+            let path = dir.path().join(name);
+            let mut notes = Vec::new();
+            let m = load_model_noting(path.to_str().unwrap(), &mut |n| notes.push(n)).unwrap();
+            assert_eq!(m.name(), table.name(), "{name}");
+            assert!(m.is_isotropic());
+            assert_eq!(notes.len(), 1, "{name}");
+        }
+        // A broken table file is reported as a table (naming its field), not as a spec.
+        let text = std::fs::read_to_string(dir.path().join("t.ron")).unwrap();
+        let broken = dir.path().join("broken.ron");
+        std::fs::write(&broken, text.replace("channels: 1", "channels: 4")).unwrap();
+        let e = load_model_file(&broken).err().unwrap().to_string();
+        assert!(e.contains("broken.ron") && e.contains("field `channels`"), "{e}");
+        // A spec file stays a spec, even one that refers to a table.
+        let spec = dir.path().join("spec.ron");
+        std::fs::write(&spec, "Lambertian(albedo: 0.5)").unwrap();
+        assert!(load_model_file(&spec).unwrap().name().starts_with("Lambertian"));
+        let e = load_model_file(&dir.path().join("x.txt")).err().unwrap().to_string();
+        assert!(e.contains(".bin"), "{e}");
     }
 }
