@@ -572,27 +572,32 @@ fn the_density_is_positive_wherever_the_interpolated_f_cos_is() {
     assert!(positive > 10_000);
     assert!(holes_of_the_broken_design > 100, "{holes_of_the_broken_design}");
 
-    // The isotropic layout: Phong n = 10 vanishes where R·wi ≤ 0, and its lobe moves with θo.
-    let phong =
-        Table::tabulate(&phong10(), Layout::Isotropic { theta_i: 7, theta_o: 5, delta_phi: 12 })
+    // The isotropic layout, with a lobe whose support widens with θo (so that the lower
+    // outgoing node of a cell always has the smaller support).
+    let widening = FnModel(|wi: DVec3, wo: DVec3| {
+        let d = crate::models::table::interpolate::delta_phi(wi, wo);
+        Rgb::splat((d.cos() - wo.z).max(0.0) * (1.0 + wi.z) / PI)
+    });
+    let widening =
+        Table::tabulate(&widening, Layout::Isotropic { theta_i: 7, theta_o: 5, delta_phi: 12 })
             .unwrap();
-    let grid = &phong.grid;
+    let grid = &widening.grid;
     let single_node_mass = |wo: DVec3, wi: DVec3| {
         let (o, i) = (grid.locate_outgoing(wo), grid.locate_incident(wi, wo));
         let (a, p, q) = (o.locs[0].cell, i.locs[0].cell, i.locs[1].cell);
         let q1 = (q + 1) % 12;
         [(p, q), (p + 1, q), (p, q1), (p + 1, q1)]
             .iter()
-            .map(|&(x, y)| phong.node_value(&[x, a, y]).unwrap().max_channel().max(0.0))
+            .map(|&(x, y)| widening.node_value(&[x, a, y]).unwrap().max_channel().max(0.0))
             .sum::<f64>()
     };
     let (mut positive, mut holes_of_the_broken_design) = (0, 0);
     for _ in 0..200_000 {
         let wi = sample_uniform_hemisphere(random_u(&mut r));
         let wo = sample_uniform_hemisphere(random_u(&mut r));
-        if phong.eval_cos(wi, wo).max_channel() > 0.0 {
+        if widening.eval_cos(wi, wo).max_channel() > 0.0 {
             positive += 1;
-            assert!(phong.pdf(wi, wo) > 0.0, "pdf = 0 where f·cos > 0: wi {wi}, wo {wo}");
+            assert!(widening.pdf(wi, wo) > 0.0, "pdf = 0 where f·cos > 0: wi {wi}, wo {wo}");
             holes_of_the_broken_design += usize::from(single_node_mass(wo, wi) == 0.0);
         }
     }
