@@ -278,6 +278,29 @@ mod tests {
         assert!(error(&multi_line).contains("line 4"), "{}", error(&multi_line));
     }
 
+    proptest::proptest! {
+        #[test]
+        fn any_finite_values_round_trip_bit_for_bit(bits in proptest::collection::vec(proptest::prelude::any::<u64>(), 4)) {
+            let data: Vec<f64> = bits
+                .iter()
+                .map(|&b| f64::from_bits(b))
+                .map(|v| if v.is_finite() && v.abs() <= crate::models::table::MAX_ABS_VALUE { v } else { 1.0 })
+                .collect();
+            let layout = Layout::Isotropic { theta_i: 2, theta_o: 2, delta_phi: 1 };
+            let t = Table::new(layout, Channels::Grey, data, "").unwrap();
+            let back = from_str(&to_string(&t), Path::new("p.ron")).unwrap();
+            let bits = |t: &Table| t.values().iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+            proptest::prop_assert_eq!(bits(&back), bits(&t));
+        }
+
+        #[test]
+        fn arbitrary_text_never_panics(text in "\\PC{0,200}") {
+            let _ = from_str(&text, Path::new("p.ron"));
+            let _ = from_str(&format!("BrdfTable({text})"), Path::new("p.ron"));
+            let _ = looks_like_table(&text);
+        }
+    }
+
     #[test]
     fn the_first_identifier_tells_tables_from_specs() {
         assert!(looks_like_table("#![enable(implicit_some)]\n BrdfTable()"));

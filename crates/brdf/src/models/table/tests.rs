@@ -308,6 +308,29 @@ fn negative_entries_are_kept_counted_and_only_clamped_for_sampling() {
 }
 
 #[test]
+fn a_positive_channel_next_to_a_negative_one_still_gets_sampled() {
+    // Measured RGB can be out of gamut: red below 0 where green is above. Each channel is
+    // clamped on its own, so the green reflection keeps its sampling mass.
+    let layout = Layout::Isotropic { theta_i: 4, theta_o: 3, delta_phi: 6 };
+    let grid = Grid::new(layout, 3).unwrap();
+    let mut data = Vec::with_capacity(grid.len);
+    for k in 0..grid.len / 3 {
+        let (idx, _) = grid.unflatten(3 * k);
+        let rgb = if idx[2] == 0 { [0.3, 0.3, 0.3] } else { [-0.5, 0.1, 0.0] };
+        data.extend_from_slice(&rgb);
+    }
+    let t = Table::new(layout, Channels::Rgb, data, "out of gamut").unwrap();
+    let mut r = rng(8);
+    for _ in 0..20_000 {
+        let wi = sample_uniform_hemisphere(random_u(&mut r));
+        let wo = sample_uniform_hemisphere(random_u(&mut r));
+        if t.eval_cos(wi, wo).max_channel() > 0.0 {
+            assert!(t.pdf(wi, wo) > 0.0, "pdf = 0 where green f·cos > 0: wi {wi}, wo {wo}");
+        }
+    }
+}
+
+#[test]
 fn invalid_tables_are_errors_that_name_the_problem() {
     let layout = Layout::Full { theta_i: 2, phi_i: 2, theta_o: 2, phi_o: 2 };
     let e = Table::new(layout, Channels::Rgb, vec![0.0; 47], "").unwrap_err().to_string();
