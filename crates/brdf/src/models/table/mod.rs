@@ -30,6 +30,23 @@
 //! and Δφ. A constant table is reproduced exactly, so tabulating a [`Lambertian`](crate::Lambertian)
 //! loses nothing.
 //!
+//! # Accuracy
+//!
+//! Multilinear interpolation is second order: halving every step divides the error by about
+//! 4. Measured on a table of Phong n = 10 with the notes' constant C = (n+1)/(2π), over 400 000
+//! pairs of directions (half uniform, half drawn from the lobe), the largest |table − Phong| is
+//!
+//! | layout | nodes | largest error, % of the peak C |
+//! |---|---|---|
+//! | isotropic | 16×16×32 | 6.5 % |
+//! | isotropic | **32×32×64** | **1.78 %** (tested) |
+//! | isotropic | 64×64×128 | 0.45 % |
+//! | full | 16×32×16×32 | 11.1 % |
+//!
+//! and the albedo of the 32×32×64 table is within 0.17 % of the reference values
+//! (`../shared/references/values.json`, θo = 0°…80°). [`Table::deviation_from`] measures the
+//! same figure for any model at the centres of the grid cells; `brdfkit tabulate` prints it.
+//!
 //! # Sampling
 //!
 //! [`Brdf::sample`] picks an incident cell with a piecewise-constant 2-D distribution

@@ -124,7 +124,8 @@ fn phong10_table_agrees_with_the_model_to_the_stated_interpolation_error() {
 
 /// The albedo ρ(θo) = ∫ f cos θi dωi of the 32×32×64 table against the independent reference
 /// values of ../shared/references/values.json (scipy nquad and Gauss–Legendre) and the closed
-/// form (n+1)/(n+2) at normal incidence. Measured: within 0.25 % at θo = 0°, 30°, 60°, 80°.
+/// form (n+1)/(n+2) at normal incidence. Measured: +0.171 %, −0.043 %, −0.081 %, +0.162 % at
+/// θo = 0°, 30°, 60°, 80°; the test allows 0.25 %.
 #[test]
 fn phong10_table_albedo_matches_the_reference_values() {
     let phong = phong10();
