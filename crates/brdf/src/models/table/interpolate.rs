@@ -63,7 +63,7 @@ pub(crate) struct Incident {
 const ORIGIN: Location = Location { cell: 0, upper: 0, t: 0.0 };
 
 impl Grid {
-    #[inline]
+    #[inline(always)]
     pub(crate) fn locate_outgoing(&self, wo: DVec3) -> Outgoing {
         if self.layout.is_isotropic() {
             Outgoing { locs: [self.axis(1).locate(polar_angle(wo)), ORIGIN] }
@@ -74,7 +74,7 @@ impl Grid {
         }
     }
 
-    #[inline]
+    #[inline(always)]
     pub(crate) fn locate_incident(&self, wi: DVec3, wo: DVec3) -> Incident {
         let theta = self.axis(0).locate(polar_angle(wi));
         if self.layout.is_isotropic() {
@@ -85,7 +85,7 @@ impl Grid {
     }
 
     /// The multilinear interpolation of `data` at the located pair.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn interpolate(&self, data: &[f64], i: &Incident, o: &Outgoing) -> Rgb {
         let locs = if self.layout.is_isotropic() {
             [i.locs[0], o.locs[0], i.locs[1], ORIGIN]
