@@ -1,5 +1,7 @@
 //! Building a table from any model, and measuring how far the table is from it.
 
+use std::f64::consts::TAU;
+
 use glam::DVec3;
 
 use super::grid::{AxisKind, Grid, Layout};
@@ -37,15 +39,16 @@ impl Deviation {
 }
 
 /// The pair of directions at the grid angles `angles` (storage order): the full layout uses
-/// them as they are; the isotropic one puts `wo` at φo = 0 and `wi` at φi = Δφ.
-fn directions(layout: &Layout, angles: &[f64]) -> (DVec3, DVec3) {
+/// them as they are; the isotropic one puts `wo` at φo = `phi_o` and `wi` at φi = φo + Δφ.
+fn directions(layout: &Layout, angles: &[f64], phi_o: f64) -> (DVec3, DVec3) {
     match layout {
         Layout::Full { .. } => {
             (spherical_direction(angles[0], angles[1]), spherical_direction(angles[2], angles[3]))
         }
-        Layout::Isotropic { .. } => {
-            (spherical_direction(angles[0], angles[2]), spherical_direction(angles[1], 0.0))
-        }
+        Layout::Isotropic { .. } => (
+            spherical_direction(angles[0], phi_o + angles[2]),
+            spherical_direction(angles[1], phi_o),
+        ),
     }
 }
 
@@ -89,7 +92,7 @@ impl Table {
             for ((a, axis), &k) in angles.iter_mut().zip(grid.axes()).zip(&idx) {
                 *a = axis.node(k);
             }
-            let (wi, wo) = directions(&layout, &angles);
+            let (wi, wo) = directions(&layout, &angles, 0.0);
             let f = model.eval(wi, wo);
             if !f.is_finite() {
                 return Err(BrdfError::Table(format!(
@@ -110,7 +113,9 @@ impl Table {
     }
 
     /// Compares the table with `model` at the centre of every cell of the grid (the midpoint
-    /// of each θ and φ cell), where multilinear interpolation is furthest from the nodes.
+    /// of each θ and φ cell), where multilinear interpolation is furthest from the nodes. An
+    /// isotropic table is probed at φo spread over [0, 2π) and φi = φo + Δφ, so that the
+    /// difference also shows how far the model is from isotropic.
     pub fn deviation_from(&self, model: &dyn Brdf) -> Deviation {
         let layout = self.grid.layout;
         let axes = self.grid.axes();
@@ -129,7 +134,10 @@ impl Table {
                     AxisKind::Azimuthal => (k as f64 + 0.5) * axis.step,
                 };
             }
-            let (wi, wo) = directions(&layout, &angles);
+            // Isotropic tables are probed at azimuths φo spread over the circle (a golden-ratio
+            // sequence), so that a model that is not isotropic shows its difference.
+            let phi_o = TAU * (n as f64 * 0.618_033_988_749_894_9).fract();
+            let (wi, wo) = directions(&layout, &angles, phi_o);
             let exact = model.eval(wi, wo);
             let diff = (self.eval(wi, wo) - exact).map(f64::abs);
             // NaN never compares greater: a NaN difference must still be reported.

@@ -655,6 +655,23 @@ fn files_round_trip_on_disk_and_failed_writes_leave_nothing() {
 }
 
 #[test]
+fn the_deviation_of_an_isotropic_table_reveals_an_anisotropic_model() {
+    // Smooth (also at the pole) and anisotropic: f = (1 + ½ wi_x)(1 + ½ wo_y)/π.
+    let model =
+        FnModel(|wi: DVec3, wo: DVec3| Rgb::splat((1.0 + 0.5 * wi.x) * (1.0 + 0.5 * wo.y) / PI));
+    let iso = Table::tabulate(&model, Layout::Isotropic { theta_i: 5, theta_o: 5, delta_phi: 16 })
+        .unwrap();
+    let full =
+        Table::tabulate(&model, Layout::Full { theta_i: 5, phi_i: 16, theta_o: 5, phi_o: 16 })
+            .unwrap();
+    let (d_iso, d_full) = (iso.deviation_from(&model), full.deviation_from(&model));
+    // The interpolation error of a smooth function on 22.5° steps: measured 2.5 % of the peak.
+    assert!(d_full.relative_to_peak() < 0.03, "{d_full:?}");
+    // The isotropic table only knows φo = 0: measured 62 % off elsewhere.
+    assert!(d_iso.relative_to_peak() > 0.3, "{d_iso:?}");
+}
+
+#[test]
 fn tabulation_reports_progress_and_grey_stores_the_channel_mean() {
     let lambert = Lambertian::new(Rgb::new(0.3, 0.6, 0.9)).unwrap();
     let mut calls = Vec::new();
