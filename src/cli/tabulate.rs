@@ -108,6 +108,16 @@ pub fn run(a: TabulateArgs) -> Result<ExitCode, CliError> {
     if format == TableFormat::Ron && table.values().len() > 200_000 {
         warn("RON is meant for small tables that people read; .bin is smaller and faster");
     }
+    // Compare before writing: a model that is NaN between the nodes gets no file.
+    let dev = table.deviation_from(&*model);
+    if dev.max_abs.is_nan() {
+        return Err(CliError::Input(format!(
+            "{} returned NaN between the nodes, at wi {} wo {}; no table written",
+            model.name(),
+            direction_text(dev.wi),
+            direction_text(dev.wo)
+        )));
+    }
     table.write(&a.output)?;
     let size = std::fs::metadata(&a.output).map(|m| m.len()).unwrap_or(0);
 
@@ -125,14 +135,6 @@ pub fn run(a: TabulateArgs) -> Result<ExitCode, CliError> {
         size,
         tabulated.as_secs_f64()
     );
-    let dev = table.deviation_from(&*model);
-    if dev.max_abs.is_nan() {
-        return Err(CliError::Input(format!(
-            "the model returned NaN between the nodes, at wi {} wo {}",
-            direction_text(dev.wi),
-            direction_text(dev.wo)
-        )));
-    }
     println!(
         "accuracy   max |table − model| over the {} cell centres = {:.4e} sr⁻¹ ({:.3}% of the \
          model's largest value there, {:.4e} sr⁻¹)",

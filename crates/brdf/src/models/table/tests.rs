@@ -672,6 +672,23 @@ fn the_deviation_of_an_isotropic_table_reveals_an_anisotropic_model() {
 }
 
 #[test]
+fn a_model_that_is_nan_between_the_nodes_is_reported_not_averaged() {
+    // cos θi ∈ (0.69, 0.72), θi ≈ 44°…46°: no node of a 4-node θ axis (0°, 30°, 60°, 90°),
+    // but the centre of its middle cell.
+    let model =
+        FnModel(
+            |wi: DVec3, _| {
+                if (0.69..0.72).contains(&wi.z) { Rgb::splat(f64::NAN) } else { Rgb::splat(0.2) }
+            },
+        );
+    let layout = Layout::Isotropic { theta_i: 4, theta_o: 2, delta_phi: 2 };
+    let t = Table::tabulate(&model, layout).unwrap();
+    let d = t.deviation_from(&model);
+    assert!(d.max_abs.is_nan(), "{d:?}");
+    assert!((0.69..0.72).contains(&d.wi.z), "{d:?}");
+}
+
+#[test]
 fn tabulation_reports_progress_and_grey_stores_the_channel_mean() {
     let lambert = Lambertian::new(Rgb::new(0.3, 0.6, 0.9)).unwrap();
     let mut calls = Vec::new();
