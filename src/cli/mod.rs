@@ -7,6 +7,7 @@ mod progress;
 mod render;
 mod reproduce;
 mod sample;
+mod tabulate;
 
 use std::process::ExitCode;
 
@@ -27,6 +28,7 @@ pub struct Cli {
 enum Command {
     Eval(eval::EvalArgs),
     Sample(sample::SampleArgs),
+    Tabulate(tabulate::TabulateArgs),
     Render(render::RenderArgs),
     Converge(converge::ConvergeArgs),
     Reproduce(reproduce::ReproduceArgs),
@@ -37,6 +39,7 @@ pub fn run(cli: Cli) -> Result<ExitCode, CliError> {
     match cli.command {
         Command::Eval(a) => eval::run(a),
         Command::Sample(a) => sample::run(a),
+        Command::Tabulate(a) => tabulate::run(a),
         Command::Render(a) => render::run(a),
         Command::Converge(a) => converge::run(a),
         Command::Reproduce(a) => reproduce::run(a),
