@@ -37,6 +37,15 @@ pub enum OcclusionError {
         /// What went wrong.
         message: String,
     },
+    /// A light could not be built: an environment map file that cannot be decoded, a pixel
+    /// that is negative or not finite, a light spec that does not parse.
+    #[error("{origin}: {message}")]
+    Light {
+        /// The file, or the light argument.
+        origin: String,
+        /// What is wrong.
+        message: String,
+    },
     /// A file could not be read.
     #[error("{}: {source}", path.display())]
     Io {

@@ -28,6 +28,7 @@
 //! ```
 
 pub mod convergence;
+pub mod environment;
 mod error;
 mod estimator;
 pub mod image;
@@ -41,6 +42,7 @@ pub mod sequence;
 pub mod shapes;
 
 pub use convergence::{Study, StudyConfig, run_study};
+pub use environment::Light;
 pub use error::OcclusionError;
 pub use estimator::{Estimator, Heuristic, Integrand, Technique};
 pub use image::Image;
