@@ -46,15 +46,20 @@ pub struct ConvergeArgs {
     json: bool,
 }
 
-/// Parses a comma-separated estimator list, or `all`.
-pub fn parse_estimators(s: &str, integrand: &Integrand) -> Result<Vec<Estimator>, CliError> {
+/// Parses a comma-separated estimator list, or `all`, for `integrand` under a light (`lit`) or
+/// not.
+pub fn parse_estimators(
+    s: &str,
+    integrand: &Integrand,
+    lit: bool,
+) -> Result<Vec<Estimator>, CliError> {
     if s == "all" {
-        return Ok(Estimator::all_for(integrand));
+        return Ok(Estimator::all_under(integrand, lit));
     }
     let list: Vec<Estimator> =
         s.split(',').map(|e| e.trim().parse()).collect::<Result<_, occlusion::OcclusionError>>()?;
     for e in &list {
-        e.check(integrand)?;
+        e.check_under(integrand, lit)?;
     }
     if list.is_empty() {
         return Err(CliError::Input("--estimators: no estimator given".into()));
@@ -274,9 +279,11 @@ pub fn run(a: ConvergeArgs) -> Result<ExitCode, CliError> {
         })?,
     };
     let integrand = a.integrand.integrand()?;
-    let estimators = parse_estimators(&a.estimators, &integrand)?;
+    let light = a.integrand.light()?;
+    let estimators = parse_estimators(&a.estimators, &integrand, light.is_some())?;
     let mut config = StudyConfig::powers_of_two(a.max_log2, a.runs, a.seed);
     config.max_distance = a.integrand.max_distance;
+    config.light = light;
     let study = study_with_progress(&scene, point, &integrand, &estimators, &config, "converging")?;
     if let Some(p) = &a.csv {
         let csv = study.to_csv();

@@ -2,6 +2,7 @@
 
 pub mod args;
 mod converge;
+mod envmap;
 mod eval;
 mod progress;
 mod render;
@@ -31,6 +32,7 @@ enum Command {
     Tabulate(tabulate::TabulateArgs),
     Render(render::RenderArgs),
     Converge(converge::ConvergeArgs),
+    Envmap(envmap::EnvmapArgs),
     Reproduce(reproduce::ReproduceArgs),
 }
 
@@ -42,6 +44,7 @@ pub fn run(cli: Cli) -> Result<ExitCode, CliError> {
         Command::Tabulate(a) => tabulate::run(a),
         Command::Render(a) => render::run(a),
         Command::Converge(a) => converge::run(a),
+        Command::Envmap(a) => envmap::run(a),
         Command::Reproduce(a) => reproduce::run(a),
     }
 }

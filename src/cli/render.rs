@@ -1,10 +1,14 @@
-//! `brdfkit render`: an image of ambient, reflection or BRDF-weighted occlusion of a scene.
+//! `brdfkit render`: an image of ambient, reflection or BRDF-weighted occlusion of a scene, or of
+//! its direct illumination under an environment (`--light`).
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::sync::Arc;
 use std::time::Instant;
 
-use occlusion::{Estimator, Image, Integrand, Query, RenderConfig, Scene};
+use occlusion::{
+    Estimator, Heuristic, Image, Integrand, Light, Query, RenderConfig, Scene, Technique,
+};
 
 use super::CliError;
 use super::progress;
@@ -35,9 +39,24 @@ pub struct IntegrandArgs {
     /// Occluders farther than this distance do not count (default: unbounded).
     #[arg(long)]
     pub max_distance: Option<f64>,
+    /// Light the scene with an environment instead of the uniform unit radiance of occlusion:
+    /// `sky` (the built-in analytic sky with its sun), `uniform` (radiance 1: the white
+    /// furnace), a latitude–longitude map (FILE.hdr or FILE.exr, top row = zenith +z), a light
+    /// spec file (FILE.ron) or an inline spec such as 'Sky(sun_irradiance: 0)' or
+    /// 'Cap(radiance: 1, half_angle: 30)'.
+    #[arg(long)]
+    pub light: Option<String>,
 }
 
 impl IntegrandArgs {
+    /// The light these arguments name, if any.
+    pub fn light(&self) -> Result<Option<Arc<Light>>, CliError> {
+        Ok(match &self.light {
+            Some(arg) => Some(Arc::new(occlusion::environment::load_light(arg)?)),
+            None => None,
+        })
+    }
+
     /// The integrand these arguments describe.
     pub fn integrand(&self) -> Result<Integrand, CliError> {
         if self.model.is_some() && self.integrand != IntegrandArg::Brdf {
@@ -64,9 +83,13 @@ pub struct RenderArgs {
     #[command(flatten)]
     integrand: IntegrandArgs,
     /// The estimator, TECHNIQUE[+random|+stratified|+sobol] (default: the integrand's importance
-    /// sampling: cosine for ao, lobe for ro, brdf for brdf).
+    /// sampling — cosine for ao, lobe for ro, brdf for brdf — and under a --light, mis-power:
+    /// that technique and light sampling combined by the power heuristic).
     #[arg(long)]
     estimator: Option<String>,
+    /// A linear factor applied to the PNG before clamping to [0, 1] (the PFM keeps the values).
+    #[arg(long, default_value_t = 1.0)]
+    exposure: f64,
     /// Samples per pixel.
     #[arg(long, default_value_t = 16)]
     spp: u32,
@@ -100,11 +123,20 @@ fn image_format(path: &Path) -> Result<ImageFormat, CliError> {
 
 /// Writes `img` to every path (format by extension), atomically.
 pub fn write_image(img: &Image, paths: &[PathBuf]) -> Result<(), CliError> {
+    write_image_exposed(img, paths, 1.0)
+}
+
+/// Writes `img` to every path, the PNG multiplied by `exposure`.
+pub fn write_image_exposed(img: &Image, paths: &[PathBuf], exposure: f64) -> Result<(), CliError> {
     for p in paths {
         match image_format(p)? {
             ImageFormat::Png => {
-                let buf = image::RgbImage::from_raw(img.width, img.height, img.to_srgb8())
-                    .ok_or_else(|| CliError::Input("image buffer of the wrong size".into()))?;
+                let buf = image::RgbImage::from_raw(
+                    img.width,
+                    img.height,
+                    img.to_srgb8_exposed(exposure),
+                )
+                .ok_or_else(|| CliError::Input("image buffer of the wrong size".into()))?;
                 crate::plot::write_png(p, &buf)?;
             }
             ImageFormat::Pfm => img.write_pfm(p)?,
@@ -138,13 +170,19 @@ pub fn run(a: RenderArgs) -> Result<ExitCode, CliError> {
     for p in &a.output {
         image_format(p)?;
     }
+    if !(a.exposure.is_finite() && a.exposure > 0.0) {
+        return Err(CliError::Input(format!("--exposure {}: must be finite and > 0", a.exposure)));
+    }
     let scene = Scene::load(&a.scene)?;
     let integrand = a.integrand.integrand()?;
-    let estimator: Estimator = match &a.estimator {
-        Some(s) => s.parse()?,
-        None => Estimator::random(integrand.matched_technique()),
+    let light = a.integrand.light()?;
+    let estimator: Estimator = match (&a.estimator, &light) {
+        (Some(s), _) => s.parse()?,
+        (None, Some(_)) => Estimator::random(Technique::Mis(Heuristic::Power)),
+        (None, None) => Estimator::random(integrand.matched_technique()),
     };
-    let query = Query::new(integrand, estimator)?.with_max_distance(a.integrand.max_distance)?;
+    let query =
+        Query::lit(integrand, estimator, light)?.with_max_distance(a.integrand.max_distance)?;
     let mut camera = *scene.camera().ok_or_else(|| {
         CliError::Input(format!("{}: the scene has no camera to render with", scene.origin()))
     })?;
@@ -158,11 +196,11 @@ pub fn run(a: RenderArgs) -> Result<ExitCode, CliError> {
     let config = RenderConfig { query, samples: a.spp, seed: a.seed };
     let start = Instant::now();
     let img = render_with_progress(&scene, &camera, &config, "rendering")?;
-    write_image(&img, &a.output)?;
+    write_image_exposed(&img, &a.output, a.exposure)?;
     let names: Vec<String> = a.output.iter().map(|p| p.display().to_string()).collect();
     println!(
         "{} of {} with {} at {} spp, {}×{} pixels, seed {}: {} ({:.2} s)",
-        config.query.integrand.describe(),
+        config.query.describe(),
         scene.origin(),
         config.query.estimator,
         a.spp,

@@ -2,14 +2,16 @@
 //! root-mean-square error over M independent runs for N = 1, 2, 4, … samples, against a
 //! [`Reference`], with the fitted order of convergence and the variance × time efficiency.
 
+use std::sync::Arc;
 use std::time::Instant;
 
 use rayon::prelude::*;
 
+use crate::environment::Light;
 use crate::error::OcclusionError;
 use crate::estimator::{Estimator, Integrand};
 use crate::query::Query;
-use crate::reference::{Reference, reference};
+use crate::reference::{Reference, reference_under};
 use crate::scene::{Scene, ShadingPoint};
 use crate::seed;
 
@@ -24,6 +26,8 @@ pub struct StudyConfig {
     pub seed: u64,
     /// Occluders farther than this do not count (`None`: unbounded).
     pub max_distance: Option<f64>,
+    /// The environment (`None`: uniform unit illumination, the notes' occlusion).
+    pub light: Option<Arc<Light>>,
 }
 
 impl StudyConfig {
@@ -34,6 +38,7 @@ impl StudyConfig {
             runs,
             seed,
             max_distance: None,
+            light: None,
         }
     }
 
@@ -192,14 +197,24 @@ pub fn run_study(
     config.check()?;
     let queries: Vec<Query> = estimators
         .iter()
-        .map(|e| Query::new(integrand.clone(), *e)?.with_max_distance(config.max_distance))
+        .map(|e| {
+            Query::lit(integrand.clone(), *e, config.light.clone())?
+                .with_max_distance(config.max_distance)
+        })
         .collect::<Result<_, _>>()?;
     for q in &queries {
         for &n in &config.sample_counts {
             q.estimator.sequence.check_count(n)?;
         }
     }
-    let reference = reference(scene, point, integrand, config.max_distance, config.seed)?;
+    let reference = reference_under(
+        scene,
+        point,
+        integrand,
+        config.light.as_ref(),
+        config.max_distance,
+        config.seed,
+    )?;
     let m = config.runs;
     // One unit of work: (estimator, N, run).
     let units: Vec<(usize, u32, u32)> = (0..queries.len())
@@ -249,7 +264,10 @@ pub fn run_study(
     Ok(Study {
         scene: scene.origin().to_string(),
         point: point.name.clone(),
-        integrand: integrand.describe(),
+        integrand: match queries.first() {
+            Some(q) => q.describe(),
+            None => integrand.describe(),
+        },
         reference,
         runs: m,
         curves,

@@ -22,6 +22,19 @@
 //! - RO with lobe sampling: `p` *is* the lobe, `g/p = 1`, the estimate is the mean of V (notes §5's
 //!   "smart" estimator);
 //! - BRDF-weighted occlusion with the model's own sampling: `g/p` is the model's sample weight.
+//!
+//! # Under an environment
+//!
+//! With a [`Light`] the integrals gain the incident radiance — the direct-illumination equation
+//! of the notes' §2, `L_o = ∫ L_in(ω) V(ω) g(ω) dω` with `g = f_r cos θi` for a BRDF (the white
+//! Lambertian's `cos θ/π` for [`Integrand::Ambient`], the lobe for RO) — and one more technique,
+//! [`Technique::Light`]: drawing ω from the light's own importance sampling (luminance), with
+//! the estimator `(1/N) Σ g(ωi) L(ωi) V(ωi) / p_light(ωi)`. The constants above become the
+//! constant times `L_in(ωi)`; with `L_in = 1` (a constant light of radiance 1, the white
+//! furnace) every estimator returns exactly what it returns without a light, bit for bit.
+//! [`Technique::Mis`] then combines the matched technique with light sampling, the pairing of
+//! Veach's classic figure. Light draws below the tangent plane count as samples that contribute
+//! nothing.
 
 use std::f64::consts::FRAC_1_PI;
 use std::fmt;
@@ -36,6 +49,7 @@ use brdf::warp::{
 use brdf::{Brdf, Rgb};
 use glam::{DVec2, DVec3};
 
+use crate::environment::Light;
 use crate::error::OcclusionError;
 use crate::sequence::{Points, Sequence};
 
@@ -102,9 +116,46 @@ impl Integrand {
         }
     }
 
-    /// The techniques that make an unbiased estimator of this integrand.
+    /// The techniques that make an unbiased estimator of this integrand under uniform unit
+    /// illumination (no [`Light`]).
     pub fn techniques(&self) -> &'static [Technique] {
+        self.techniques_under(false)
+    }
+
+    /// The techniques that make an unbiased estimator of this integrand, under a [`Light`]
+    /// (`lit`) or not: a light adds [`Technique::Light`], and MIS for AO (cosine + light).
+    pub fn techniques_under(&self, lit: bool) -> &'static [Technique] {
         use Technique::*;
+        if lit {
+            return match self {
+                Integrand::Ambient => &[
+                    UniformSphere,
+                    UniformHemisphere,
+                    Cosine,
+                    Technique::Light,
+                    Mis(Heuristic::Balance),
+                    Mis(Heuristic::Power),
+                ],
+                Integrand::Reflection { .. } => &[
+                    UniformSphere,
+                    UniformHemisphere,
+                    Cosine,
+                    Lobe,
+                    Technique::Light,
+                    Mis(Heuristic::Balance),
+                    Mis(Heuristic::Power),
+                ],
+                Integrand::Brdf(_) => &[
+                    UniformSphere,
+                    UniformHemisphere,
+                    Cosine,
+                    Brdf,
+                    Technique::Light,
+                    Mis(Heuristic::Balance),
+                    Mis(Heuristic::Power),
+                ],
+            };
+        }
         match self {
             Integrand::Ambient => &[UniformSphere, UniformHemisphere, Cosine],
             Integrand::Reflection { .. } => &[
@@ -140,10 +191,13 @@ pub enum Technique {
     Lobe,
     /// The model's own importance sampling (BRDF-weighted occlusion only).
     Brdf,
-    /// Multiple importance sampling of the matched technique (lobe or BRDF) and cosine sampling,
-    /// Veach's multi-sample model (Veach, *Robust Monte Carlo Methods for Light Transport
-    /// Simulation*, PhD thesis, Stanford 1997, §9.2): of N samples, ⌈N/2⌉ come from the matched
-    /// technique and ⌊N/2⌋ from cosine sampling, combined with the given heuristic.
+    /// The light's own importance sampling, by luminance (under a [`Light`] only).
+    Light,
+    /// Multiple importance sampling, Veach's multi-sample model (Veach, *Robust Monte Carlo
+    /// Methods for Light Transport Simulation*, PhD thesis, Stanford 1997, §9.2): of N samples,
+    /// ⌈N/2⌉ come from the matched technique (cosine, lobe or BRDF) and ⌊N/2⌋ from its partner —
+    /// cosine sampling under uniform illumination, light sampling under a [`Light`] — combined
+    /// with the given heuristic. (At N = 1 only the matched technique is drawn.)
     Mis(Heuristic),
 }
 
@@ -165,17 +219,19 @@ impl Technique {
             Technique::Cosine => "cosine",
             Technique::Lobe => "lobe",
             Technique::Brdf => "brdf",
+            Technique::Light => "light",
             Technique::Mis(Heuristic::Balance) => "mis-balance",
             Technique::Mis(Heuristic::Power) => "mis-power",
         }
     }
 
-    const ALL: [Technique; 7] = [
+    const ALL: [Technique; 8] = [
         Technique::UniformSphere,
         Technique::UniformHemisphere,
         Technique::Cosine,
         Technique::Lobe,
         Technique::Brdf,
+        Technique::Light,
         Technique::Mis(Heuristic::Balance),
         Technique::Mis(Heuristic::Power),
     ];
@@ -212,25 +268,41 @@ impl Estimator {
 
     /// Every estimator of `integrand`: each valid technique with each sequence.
     pub fn all_for(integrand: &Integrand) -> Vec<Estimator> {
+        Estimator::all_under(integrand, false)
+    }
+
+    /// Every estimator of `integrand` under a light (`lit`) or not.
+    pub fn all_under(integrand: &Integrand, lit: bool) -> Vec<Estimator> {
         let mut v = Vec::new();
         for seq in [Sequence::Random, Sequence::Stratified, Sequence::Sobol] {
-            for &t in integrand.techniques() {
+            for &t in integrand.techniques_under(lit) {
                 v.push(Estimator::new(t, seq));
             }
         }
         v
     }
 
-    /// Checks that this estimator is unbiased for `integrand`.
+    /// Checks that this estimator is unbiased for `integrand` under uniform illumination.
     pub fn check(&self, integrand: &Integrand) -> Result<(), OcclusionError> {
-        if integrand.techniques().contains(&self.technique) {
+        self.check_under(integrand, false)
+    }
+
+    /// Checks that this estimator is unbiased for `integrand`, under a light (`lit`) or not.
+    pub fn check_under(&self, integrand: &Integrand, lit: bool) -> Result<(), OcclusionError> {
+        let valid = integrand.techniques_under(lit);
+        if valid.contains(&self.technique) {
             return Ok(());
         }
-        let valid: Vec<&str> = integrand.techniques().iter().map(|t| t.name()).collect();
+        let names: Vec<&str> = valid.iter().map(|t| t.name()).collect();
+        let why = if self.technique == Technique::Light && !lit {
+            " without an environment (give a light)"
+        } else {
+            ""
+        };
         Err(OcclusionError::Config(format!(
-            "estimator `{self}` does not apply to {}: use one of {}",
+            "estimator `{self}` does not apply to {}{why}: use one of {}",
             integrand.describe(),
-            valid.join(", ")
+            names.join(", ")
         )))
     }
 }
@@ -275,28 +347,83 @@ impl FromStr for Estimator {
     }
 }
 
+/// A [`Light`] seen from one shading point: directions in its local frame (normal +z), which
+/// `frame` maps to the world, where the light is looked up (see [`crate::environment`]).
+#[derive(Clone, Copy, Debug)]
+pub struct LocalLight<'a> {
+    light: &'a Light,
+    frame: Frame,
+}
+
+impl<'a> LocalLight<'a> {
+    /// `light` around a shading point whose local frame is `frame` (its axis the normal).
+    pub fn new(light: &'a Light, frame: Frame) -> LocalLight<'a> {
+        LocalLight { light, frame }
+    }
+
+    /// The light.
+    pub fn light(&self) -> &'a Light {
+        self.light
+    }
+
+    /// The radiance from the local direction `wi`.
+    #[inline]
+    pub fn radiance(&self, wi: DVec3) -> Rgb {
+        self.light.radiance(self.frame.from_frame(wi))
+    }
+
+    /// The light's density at the local direction `wi`.
+    #[inline]
+    pub fn pdf(&self, wi: DVec3) -> f64 {
+        self.light.pdf(self.frame.from_frame(wi))
+    }
+
+    /// A light sample as a local direction, its density and its radiance.
+    #[inline]
+    pub fn sample(&self, u: DVec2) -> Option<(DVec3, f64, Rgb)> {
+        let s = self.light.sample(u)?;
+        Some((self.frame.to_frame(s.dir), s.pdf, s.radiance))
+    }
+}
+
 /// One integrand prepared for one ωo.
 struct Prepared<'a> {
     integrand: &'a Integrand,
     wo: DVec3,
     /// The RO lobe, its axis R and a frame around it.
     lobe: Option<(PhongLobe, Frame)>,
+    light: Option<&'a LocalLight<'a>>,
 }
 
 impl<'a> Prepared<'a> {
-    fn new(integrand: &'a Integrand, wo: DVec3) -> Prepared<'a> {
+    fn new(integrand: &'a Integrand, wo: DVec3, light: Option<&'a LocalLight<'a>>) -> Prepared<'a> {
         let lobe = match integrand {
             Integrand::Reflection { exponent } => {
                 Some((PhongLobe::new(*exponent), Frame::from_axis(reflect_about_normal(wo))))
             }
             _ => None,
         };
-        Prepared { integrand, wo, lobe }
+        Prepared { integrand, wo, lobe, light }
     }
 
-    /// g(ωi), the integrand without V.
+    /// `w · L_in(ωi)` under a light, `w` otherwise.
+    #[inline]
+    fn lit(&self, wi: DVec3, w: Rgb) -> Rgb {
+        match self.light {
+            Some(l) => w * l.radiance(wi),
+            None => w,
+        }
+    }
+
+    /// g(ωi) L_in(ωi), the integrand without V.
     #[inline]
     fn value(&self, wi: DVec3) -> Rgb {
+        self.lit(wi, self.g(wi))
+    }
+
+    /// g(ωi), the integrand without V and without the light.
+    #[inline]
+    fn g(&self, wi: DVec3) -> Rgb {
         match self.integrand {
             Integrand::Ambient => Rgb::splat(wi.z.max(0.0) * FRAC_1_PI),
             Integrand::Reflection { exponent } => {
@@ -319,6 +446,7 @@ impl<'a> Prepared<'a> {
                 Integrand::Brdf(m) => m.pdf(wi, self.wo),
                 _ => 0.0,
             },
+            Technique::Light => self.light.map_or(0.0, |l| l.pdf(wi)),
             Technique::Mis(_) => 0.0,
         }
     }
@@ -347,7 +475,7 @@ impl<'a> Prepared<'a> {
                 let p = cosine_hemisphere_pdf(wi);
                 match self.integrand {
                     // (cos θ/π) / (cos θ/π) = 1 exactly, the rim included as a limit.
-                    Integrand::Ambient => Some((wi, p, Rgb::ONE)),
+                    Integrand::Ambient => Some((wi, p, self.lit(wi, Rgb::ONE))),
                     _ => (p > 0.0).then(|| (wi, p, self.value(wi) / p)),
                 }
             }
@@ -355,12 +483,18 @@ impl<'a> Prepared<'a> {
                 let (lobe, frame) = self.lobe.as_ref()?;
                 let wi = frame.from_frame(lobe.sample_local(u));
                 // The density is the integrand itself: g/p = 1 exactly.
-                Some((wi, lobe.pdf_cos(frame.n.dot(wi)), Rgb::ONE))
+                Some((wi, lobe.pdf_cos(frame.n.dot(wi)), self.lit(wi, Rgb::ONE)))
             }
             Technique::Brdf => match self.integrand {
-                Integrand::Brdf(m) => m.sample(self.wo, u).map(|s| (s.wi, s.pdf, s.weight)),
+                Integrand::Brdf(m) => {
+                    m.sample(self.wo, u).map(|s| (s.wi, s.pdf, self.lit(s.wi, s.weight)))
+                }
                 _ => None,
             },
+            Technique::Light => {
+                let (wi, p, radiance) = self.light?.sample(u)?;
+                Some((wi, p, self.g(wi) * radiance / p))
+            }
             Technique::Mis(_) => None,
         }
     }
@@ -379,14 +513,29 @@ impl Estimator {
         wo: DVec3,
         n: u32,
         key: u64,
+        visible: V,
+    ) -> Rgb {
+        self.estimate_lit_with(integrand, None, wo, n, key, visible)
+    }
+
+    /// The estimate of `integrand` under `light` (`None`: uniform unit illumination, exactly
+    /// [`Estimator::estimate_with`]); the caller has checked the estimator with
+    /// [`Estimator::check_under`].
+    pub fn estimate_lit_with<V: FnMut(DVec3) -> bool>(
+        &self,
+        integrand: &Integrand,
+        light: Option<&LocalLight<'_>>,
+        wo: DVec3,
+        n: u32,
+        key: u64,
         mut visible: V,
     ) -> Rgb {
-        let prep = Prepared::new(integrand, wo);
+        let prep = Prepared::new(integrand, wo, light);
         let mut vis = |wi: DVec3| wi.z > 0.0 && visible(wi);
         match self.technique {
             Technique::Mis(h) => {
                 let a = integrand.matched_technique();
-                let b = Technique::Cosine;
+                let b = if light.is_some() { Technique::Light } else { Technique::Cosine };
                 let n_a = n.div_ceil(2);
                 let n_b = n - n_a;
                 let (fa, fb) = (n_a as f64, n_b as f64);
@@ -495,7 +644,7 @@ mod tests {
         }
         // Sobol points include u = 0, the rim of the concentric disk (a horizon direction, which
         // V would call occluded): cosine draws stay strictly above the horizon.
-        let prep = Prepared::new(&Integrand::Ambient, DVec3::Z);
+        let prep = Prepared::new(&Integrand::Ambient, DVec3::Z, None);
         for u in [DVec2::new(0.0, 0.3), DVec2::new(0.7, 0.0), DVec2::ZERO] {
             let (wi, p, w) = prep.draw(Technique::Cosine, u).unwrap();
             assert!(wi.z > 0.0 && p > 0.0, "{u:?} -> {wi:?}");

@@ -8,7 +8,9 @@ use brdf::Rgb;
 use crate::error::OcclusionError;
 
 /// A linear RGB image, row 0 at the top. Pixels where the camera ray met no surface are
-/// "background": 0 in the float data and drawn in [`BACKGROUND_SRGB`] in 8-bit output.
+/// "background": 0 in the float data and drawn in [`BACKGROUND_SRGB`] in 8-bit output — or,
+/// in renders under an environment light (`background_is_radiance`), the radiance of the
+/// environment seen along the ray, in the float data and in 8-bit output alike.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Image {
     /// Width in pixels.
@@ -19,6 +21,9 @@ pub struct Image {
     pub pixels: Vec<Rgb>,
     /// True where a surface was seen.
     pub coverage: Vec<bool>,
+    /// True when background pixels hold the environment's radiance (drawn as they are) rather
+    /// than 0 (drawn in [`BACKGROUND_SRGB`]).
+    pub background_is_radiance: bool,
 }
 
 /// The 8-bit colour of background pixels: a dark blue-grey, distinct from any occlusion value
@@ -35,7 +40,13 @@ impl Image {
     /// A black image with no coverage.
     pub fn new(width: u32, height: u32) -> Image {
         let n = width as usize * height as usize;
-        Image { width, height, pixels: vec![Rgb::ZERO; n], coverage: vec![false; n] }
+        Image {
+            width,
+            height,
+            pixels: vec![Rgb::ZERO; n],
+            coverage: vec![false; n],
+            background_is_radiance: false,
+        }
     }
 
     /// The pixel at (x, y).
@@ -46,11 +57,17 @@ impl Image {
     /// 8-bit sRGB bytes (RGB, row by row from the top): values clamped to [0, 1] and encoded
     /// with the sRGB curve, background in [`BACKGROUND_SRGB`].
     pub fn to_srgb8(&self) -> Vec<u8> {
+        self.to_srgb8_exposed(1.0)
+    }
+
+    /// 8-bit sRGB bytes of the image multiplied by `exposure` (a linear factor applied before
+    /// clamping to [0, 1]).
+    pub fn to_srgb8_exposed(&self, exposure: f64) -> Vec<u8> {
         let mut out = Vec::with_capacity(self.pixels.len() * 3);
         for (p, &covered) in self.pixels.iter().zip(&self.coverage) {
-            if covered {
+            if covered || self.background_is_radiance {
                 for c in p.0 {
-                    out.push((linear_to_srgb(c) * 255.0).round() as u8);
+                    out.push((linear_to_srgb(c * exposure) * 255.0).round() as u8);
                 }
             } else {
                 out.extend_from_slice(&BACKGROUND_SRGB);
@@ -79,6 +96,39 @@ impl Image {
         let bytes = self.to_pfm();
         brdf::io::write_atomic(path, |w| w.write_all(&bytes))?;
         Ok(())
+    }
+
+    /// The mean over the surface pixels (coverage in both) of |a − b|² / 2 per channel, averaged
+    /// over the channels: for two renders that differ only in their seed, an unbiased estimate
+    /// of the mean per-pixel variance of one render. `None` when the sizes or coverages differ
+    /// or nothing is covered.
+    pub fn half_mean_squared_difference(&self, other: &Image) -> Option<f64> {
+        if (self.width, self.height) != (other.width, other.height)
+            || self.coverage != other.coverage
+        {
+            return None;
+        }
+        let mut sum = 0.0;
+        let mut count = 0usize;
+        for ((a, b), &c) in self.pixels.iter().zip(&other.pixels).zip(&self.coverage) {
+            if c {
+                let d = *a - *b;
+                sum += (d.0[0] * d.0[0] + d.0[1] * d.0[1] + d.0[2] * d.0[2]) / 3.0;
+                count += 1;
+            }
+        }
+        (count > 0).then(|| 0.5 * sum / count as f64)
+    }
+
+    /// The mean over the surface pixels of the mean of the channels.
+    pub fn surface_mean(&self) -> Option<f64> {
+        let (sum, count) = self
+            .pixels
+            .iter()
+            .zip(&self.coverage)
+            .filter(|(_, c)| **c)
+            .fold((0.0, 0usize), |(s, n), (p, _)| (s + p.mean(), n + 1));
+        (count > 0).then(|| sum / count as f64)
     }
 
     /// Reads a colour PFM file (both byte orders). Coverage is set everywhere.

@@ -1,12 +1,15 @@
-//! [`Query`]: an integrand, an estimator and an optional AO maximum distance — what is estimated
-//! at a shading point — and [`Visibility`], the ray casting behind V(x, ω).
+//! [`Query`]: an integrand, an estimator, an optional light and an optional AO maximum distance
+//! — what is estimated at a shading point — and [`Visibility`], the ray casting behind V(x, ω).
+
+use std::sync::Arc;
 
 use brdf::Rgb;
 use brdf::geometry::Frame;
 use glam::DVec3;
 
+use crate::environment::Light;
 use crate::error::OcclusionError;
-use crate::estimator::{Estimator, Integrand};
+use crate::estimator::{Estimator, Integrand, LocalLight};
 use crate::scene::{Scene, ShadingPoint};
 use crate::shapes::Ray;
 
@@ -53,23 +56,58 @@ impl<'a> Visibility<'a> {
     }
 }
 
-/// What is estimated at a shading point: an integrand with an estimator, and an optional maximum
-/// distance for occluders (the usual AO falloff radius; `None` = unbounded, as in the notes).
+/// What is estimated at a shading point: an integrand with an estimator, the incident light (none:
+/// uniform unit radiance, the notes' occlusion; or an environment [`Light`]), and an optional
+/// maximum distance for occluders (the usual AO falloff radius; `None` = unbounded, as in the
+/// notes).
 #[derive(Clone, Debug)]
 pub struct Query {
     /// The integrand.
     pub integrand: Integrand,
     /// The estimator.
     pub estimator: Estimator,
+    /// The environment, if any.
+    pub light: Option<Arc<Light>>,
     /// Occluders farther than this do not count.
     pub max_distance: Option<f64>,
 }
 
 impl Query {
-    /// A query; fails when the estimator does not apply to the integrand.
+    /// A query under uniform unit illumination; fails when the estimator does not apply to the
+    /// integrand.
     pub fn new(integrand: Integrand, estimator: Estimator) -> Result<Query, OcclusionError> {
-        estimator.check(&integrand)?;
-        Ok(Query { integrand, estimator, max_distance: None })
+        Query::lit(integrand, estimator, None)
+    }
+
+    /// A query under `light` (`None`: uniform unit illumination, as [`Query::new`]).
+    ///
+    /// ```
+    /// use std::sync::Arc;
+    /// use occlusion::{Estimator, Integrand, Light, Query, Scene, Technique};
+    /// let scene = Scene::builtin("lone-sphere").unwrap();
+    /// let top = scene.point("top").unwrap();
+    /// let sky = Some(Arc::new(Light::sky()));
+    /// let q = Query::lit(Integrand::Ambient, Estimator::random(Technique::Light), sky).unwrap();
+    /// let v = q.estimate(&scene, top, 4096, 1).unwrap();
+    /// // Facing up with nothing above: horizon + ⅔ (zenith − horizon) + E_sun sin(35°)/π.
+    /// let exact = 0.50 + 2.0 / 3.0 * (0.20 - 0.50) + 3.0 * 35f64.to_radians().sin() / std::f64::consts::PI;
+    /// assert!((v.0[1] - exact).abs() < 0.02, "{v}");
+    /// ```
+    pub fn lit(
+        integrand: Integrand,
+        estimator: Estimator,
+        light: Option<Arc<Light>>,
+    ) -> Result<Query, OcclusionError> {
+        estimator.check_under(&integrand, light.is_some())?;
+        Ok(Query { integrand, estimator, light, max_distance: None })
+    }
+
+    /// A description: the integrand, and the light if there is one.
+    pub fn describe(&self) -> String {
+        match &self.light {
+            Some(l) => format!("{} under {}", self.integrand.describe(), l.name()),
+            None => self.integrand.describe(),
+        }
     }
 
     /// Sets the maximum occluder distance (finite and > 0).
@@ -108,16 +146,18 @@ impl Query {
         let vis = Visibility::new(scene, point, self.max_distance);
         let wo = vis.frame().to_frame(point.wo);
         let wo = if point.wo == point.normal { DVec3::Z } else { wo };
-        let v = self.estimator.estimate_with(&self.integrand, wo, n, key, |wi| {
-            vis.visible_world(vis.frame().from_frame(wi))
-        });
+        let local = self.light.as_deref().map(|l| LocalLight::new(l, *vis.frame()));
+        let v =
+            self.estimator.estimate_lit_with(&self.integrand, local.as_ref(), wo, n, key, |wi| {
+                vis.visible_world(vis.frame().from_frame(wi))
+            });
         if v.is_finite() {
             Ok(v)
         } else {
             Err(OcclusionError::NonFinite(format!(
                 "{} with `{}` at {}: the estimate is {v} (the integrand returned a non-finite \
                  value)",
-                self.integrand.describe(),
+                self.describe(),
                 self.estimator,
                 point.position
             )))

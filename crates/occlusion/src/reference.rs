@@ -13,13 +13,38 @@
 //!   form factor catalogue), so AO = 1 − (r/d)² cos β. When the sphere is on the normal (β = 0)
 //!   and ωo is the normal, RO = 1 − ∫_{θ<θs} (n+1)/(2π) cosⁿθ dω = cos^(n+1) θs.
 //!
+//!
+//! Under an environment [`Light`] (AO being then the white Lambertian's L_o = ∫ L V cos θ/π dω),
+//! with the normal n:
+//!
+//! - **a uniform cap** of radiance c and half-angle α around an axis at angle β from n, nothing
+//!   above the tangent plane: AO = c sin²α cos β while the cap is entirely above the horizon
+//!   (β + α ≤ 90°), c when it contains the whole upper hemisphere; with a sphere on the normal
+//!   hiding the cone θ < θs and the cap around n: c (sin² min(α, 90°) − sin²θs)⁺. RO at normal
+//!   incidence under a cap around n with nothing above: c (1 − cos^(n+1) α) (c for α ≥ 90°);
+//! - **the sky** with n = +z ([`crate::environment::Sky`]: dome A + B cos θ, sun of irradiance
+//!   E and radius δ at zenith angle θ☉): nothing above, AO = A + ⅔B + E cos θ☉/π; with a sphere
+//!   on the normal, AO = A cos²θs + ⅔ B cos³θs + (E cos θ☉/π if the sun's disk clears the
+//!   sphere's cone, 0 if the cone hides it); RO at normal incidence without a sun:
+//!   A + B (n+1)/(n+2). The sun term needs the whole disk on one side of the horizon and of the
+//!   cone, else there is no closed form here;
+//! - **a latitude–longitude map** with n = +z and nothing above: AO = (1/π) Σ_pixels L ∫ max(cos
+//!   θ, 0) dω, each pixel's integral in closed form (Δφ (sin²θ₁ − sin²θ₀)/2 over its rows
+//!   above the horizon), exact since the map's radiance is constant on pixels.
+//!
 //! Otherwise — other integrands, oblique ωo, a maximum distance, general geometry — the
 //! reference is the mean of [`NUMERICAL_RUNS`] independent Owen-scrambled Sobol estimates of
 //! 2¹⁶ samples each with the integrand's best estimator (cosine for AO, the lobe for RO, balance-
-//! heuristic MIS for a BRDF), reported with its standard error.
+//! heuristic MIS for a BRDF, and balance-heuristic MIS with light sampling for anything under a
+//! light), reported with its standard error.
 
+use std::f64::consts::{FRAC_PI_2, PI};
+use std::sync::Arc;
+
+use brdf::Rgb;
 use glam::DVec3;
 
+use crate::environment::{LatLongMap, Light, Sky, UniformCap};
 use crate::error::OcclusionError;
 use crate::estimator::{Estimator, Heuristic, Integrand, Technique};
 use crate::query::Query;
@@ -101,15 +126,31 @@ fn above(scene: &Scene, point: &ShadingPoint) -> Above {
     }
 }
 
-/// The closed form of `integrand` at `point`, when there is one (see the module docs).
+/// The closed form of `integrand` at `point` under uniform unit illumination, when there is
+/// one (see the module docs).
 pub fn closed_form(
     scene: &Scene,
     point: &ShadingPoint,
     integrand: &Integrand,
     max_distance: Option<f64>,
 ) -> Option<Reference> {
+    closed_form_under(scene, point, integrand, None, max_distance)
+}
+
+/// The closed form of `integrand` at `point` under `light` (`None`: uniform unit
+/// illumination), when there is one (see the module docs).
+pub fn closed_form_under(
+    scene: &Scene,
+    point: &ShadingPoint,
+    integrand: &Integrand,
+    light: Option<&Light>,
+    max_distance: Option<f64>,
+) -> Option<Reference> {
     if max_distance.is_some() {
         return None;
+    }
+    if let Some(light) = light {
+        return lit_closed_form(scene, point, integrand, light);
     }
     let normal_incidence = point.wo == point.normal;
     let exact =
@@ -145,6 +186,146 @@ pub fn closed_form(
     }
 }
 
+/// The closed forms under a light (module docs), per channel, then their mean.
+fn lit_closed_form(
+    scene: &Scene,
+    point: &ShadingPoint,
+    integrand: &Integrand,
+    light: &Light,
+) -> Option<Reference> {
+    let n = point.normal;
+    let up = n.z >= 1.0 - 1e-15;
+    let normal_incidence = point.wo == point.normal;
+    // The half-angle θs of a sphere straight above the point (on its normal), if that is all
+    // there is above the tangent plane; None for nothing above.
+    let occluder = match above(scene, point) {
+        Above::Nothing => None,
+        Above::OneSphere { radius, to_center } if to_center.normalize().dot(n) >= 1.0 - 1e-15 => {
+            Some((radius / to_center.length()).asin())
+        }
+        _ => return None,
+    };
+    let (value, form): (Rgb, String) = match (integrand, light) {
+        (Integrand::Ambient, Light::Cap(cap)) => cap_ambient(cap, n, occluder)?,
+        (Integrand::Ambient, Light::Sky(sky)) if up => sky_ambient(sky, occluder)?,
+        (Integrand::Ambient, Light::Map(map)) if up && occluder.is_none() => (
+            map_clamped_cosine(map) / PI,
+            format!("(1/π) Σ L ∫ max(cos θ, 0) dω over the pixels of {}", map.name()),
+        ),
+        (Integrand::Reflection { exponent }, Light::Cap(cap))
+            if normal_incidence && occluder.is_none() && cap.axis().dot(n) >= 1.0 - 1e-15 =>
+        {
+            let alpha = cap.half_angle().to_radians().min(FRAC_PI_2);
+            let c = if cap.half_angle() >= 90.0 { 0.0 } else { alpha.cos() };
+            (
+                cap.inside() * (1.0 - c.powf(exponent + 1.0)),
+                format!("c (1 − cos^(n+1) α), α = {}°, n = {exponent}", cap.half_angle()),
+            )
+        }
+        (Integrand::Reflection { exponent }, Light::Sky(sky))
+            if up
+                && normal_incidence
+                && occluder.is_none()
+                && sky.params().sun_irradiance.is_black() =>
+        {
+            let p = sky.params();
+            let k = (exponent + 1.0) / (exponent + 2.0);
+            (
+                p.horizon + (p.zenith - p.horizon) * k,
+                format!("A + B (n+1)/(n+2), n = {exponent}, sky without sun"),
+            )
+        }
+        _ => return None,
+    };
+    Some(Reference { value: value.mean(), kind: ReferenceKind::ClosedForm(form) })
+}
+
+/// AO under a uniform cap.
+fn cap_ambient(cap: &UniformCap, n: DVec3, occluder: Option<f64>) -> Option<(Rgb, String)> {
+    let c = cap.inside();
+    let alpha = cap.half_angle().to_radians();
+    let cos_beta = cap.axis().dot(n).clamp(-1.0, 1.0);
+    let beta = cos_beta.acos();
+    match occluder {
+        None if cap.half_angle() >= 180.0 || alpha >= beta + FRAC_PI_2 => {
+            Some((c, "the cap contains the upper hemisphere: AO = c".into()))
+        }
+        None if beta + alpha <= FRAC_PI_2 => {
+            let s = alpha.sin();
+            Some((
+                c * (s * s * cos_beta),
+                format!("c sin²α cos β, α = {}°, cos β = {cos_beta}", cap.half_angle()),
+            ))
+        }
+        Some(theta_s) if cos_beta >= 1.0 - 1e-15 || cap.half_angle() >= 180.0 => {
+            let top = if cap.half_angle() >= 90.0 { 1.0 } else { alpha.sin().powi(2) };
+            let hidden = theta_s.sin().powi(2);
+            Some((
+                c * (top - hidden).max(0.0),
+                format!(
+                    "c (sin² min(α, 90°) − sin²θs)⁺, α = {}°, sin θs = {}",
+                    cap.half_angle(),
+                    theta_s.sin()
+                ),
+            ))
+        }
+        _ => None,
+    }
+}
+
+/// AO under the sky for a normal +z, with an optional sphere on the normal.
+fn sky_ambient(sky: &Sky, occluder: Option<f64>) -> Option<(Rgb, String)> {
+    let p = sky.params();
+    let (a, b) = (p.horizon, p.zenith - p.horizon);
+    let cos_s = occluder.map_or(1.0, f64::cos);
+    let dome = a * (cos_s * cos_s) + b * (2.0 / 3.0 * cos_s.powi(3));
+    let s = sky.sun_direction();
+    let delta = p.sun_radius.to_radians();
+    let sun = if p.sun_irradiance.is_black() {
+        Rgb::ZERO
+    } else {
+        let zenith_angle = s.z.clamp(-1.0, 1.0).acos();
+        let hidden_below = zenith_angle - delta >= FRAC_PI_2;
+        let above_horizon = zenith_angle + delta <= FRAC_PI_2;
+        let theta_s = occluder.unwrap_or(0.0);
+        let clears = zenith_angle - delta >= theta_s;
+        let inside = zenith_angle + delta <= theta_s;
+        if hidden_below || inside {
+            Rgb::ZERO
+        } else if above_horizon && clears {
+            p.sun_irradiance * (s.z / PI)
+        } else {
+            return None;
+        }
+    };
+    Some((
+        dome + sun,
+        format!("A cos²θs + ⅔ B cos³θs + E cos θ☉/π (sky, cos θs = {cos_s}, cos θ☉ = {})", s.z),
+    ))
+}
+
+/// ∫ L max(cos θ, 0) dω of a map, exactly: each pixel's radiance times Δφ ∫ cos θ sin θ dθ
+/// over the part of its row above the horizon.
+fn map_clamped_cosine(map: &LatLongMap) -> Rgb {
+    let (w, h) = (map.width(), map.height());
+    let dphi = 2.0 * PI / w as f64;
+    let mut total = Rgb::ZERO;
+    for r in 0..h {
+        let t0 = PI * r as f64 / h as f64;
+        let t1 = (PI * (r + 1) as f64 / h as f64).min(FRAC_PI_2);
+        if t0 >= FRAC_PI_2 {
+            break;
+        }
+        let weight = dphi * 0.5 * (t1.sin().powi(2) - t0.sin().powi(2));
+        let mut row = Rgb::ZERO;
+        for c in 0..w {
+            row += map.pixel(c, r);
+        }
+        total += row * weight;
+    }
+    total
+}
+
 /// The best estimator of an integrand, used for numerical references.
 pub fn reference_estimator(integrand: &Integrand) -> Estimator {
     let t = match integrand {
@@ -164,11 +345,29 @@ pub fn reference(
     max_distance: Option<f64>,
     seed: u64,
 ) -> Result<Reference, OcclusionError> {
-    if let Some(r) = closed_form(scene, point, integrand, max_distance) {
+    reference_under(scene, point, integrand, None, max_distance, seed)
+}
+
+/// The reference value at `point` under `light` (`None`: uniform unit illumination, as
+/// [`reference`]); numerically with balance-heuristic MIS of the matched technique and light
+/// sampling when there is no closed form.
+pub fn reference_under(
+    scene: &Scene,
+    point: &ShadingPoint,
+    integrand: &Integrand,
+    light: Option<&Arc<Light>>,
+    max_distance: Option<f64>,
+    seed: u64,
+) -> Result<Reference, OcclusionError> {
+    if let Some(r) = closed_form_under(scene, point, integrand, light.map(|l| &**l), max_distance) {
         return Ok(r);
     }
-    let estimator = reference_estimator(integrand);
-    let query = Query::new(integrand.clone(), estimator)?.with_max_distance(max_distance)?;
+    let estimator = match light {
+        Some(_) => Estimator::new(Technique::Mis(Heuristic::Balance), Sequence::Sobol),
+        None => reference_estimator(integrand),
+    };
+    let query = Query::lit(integrand.clone(), estimator, light.cloned())?
+        .with_max_distance(max_distance)?;
     let runs: Vec<f64> = (0..NUMERICAL_RUNS)
         .map(|r| {
             let key = seed::key(seed, &[0x5EF_E2E1CE, r as u64]);

@@ -1,6 +1,8 @@
-//! Images of occlusion: one camera ray through the centre of each pixel, and at the surface it
-//! meets an estimate of the [`Query`] with its own key — so an image is the same for a seed
-//! whatever the number of threads. Rows are rendered in parallel (rayon).
+//! Images of occlusion and of environment lighting: one camera ray through the centre of each
+//! pixel, and at the surface it meets an estimate of the [`Query`] with its own key — so an
+//! image is the same for a seed whatever the number of threads. Rows are rendered in parallel
+//! (rayon). Under a light, rays that meet nothing see the light itself (its radiance along the
+//! ray), and the image says so ([`Image::background_is_radiance`]).
 
 use rayon::prelude::*;
 
@@ -48,7 +50,11 @@ pub fn render(
                 .map(|x| {
                     let ray = camera.ray(x, y);
                     let Some(hit) = scene.intersect(&ray) else {
-                        return Ok((brdf::Rgb::ZERO, false));
+                        let sky = match &config.query.light {
+                            Some(l) => l.radiance(ray.dir.normalize()),
+                            None => brdf::Rgb::ZERO,
+                        };
+                        return Ok((sky, false));
                     };
                     let point = hit.shading_point(&ray);
                     let key = seed::key(config.seed, &[y as u64 * w as u64 + x as u64]);
@@ -60,6 +66,7 @@ pub fn render(
         })
         .collect::<Result<_, _>>()?;
     let mut img = Image::new(w, h);
+    img.background_is_radiance = config.query.light.is_some();
     for (i, (p, c)) in rows.into_iter().flatten().enumerate() {
         img.pixels[i] = p;
         img.coverage[i] = c;
