@@ -102,12 +102,16 @@ impl Query {
         Ok(Query { integrand, estimator, light, max_distance: None })
     }
 
-    /// A description: the integrand, and the light if there is one.
+    /// A description: the integrand, and the light if there is one (under a light, the result
+    /// is reflected radiance rather than occlusion: `L_o of Lambertian(...) under sky ...`).
     pub fn describe(&self) -> String {
-        match &self.light {
-            Some(l) => format!("{} under {}", self.integrand.describe(), l.name()),
-            None => self.integrand.describe(),
-        }
+        let Some(l) = &self.light else { return self.integrand.describe() };
+        let what = match &self.integrand {
+            Integrand::Ambient => "L_o of a white Lambertian (the AO integrand)".to_string(),
+            Integrand::Reflection { exponent } => format!("the RO lobe (n = {exponent}) × L_in"),
+            Integrand::Brdf(m) => format!("L_o of {}", m.name()),
+        };
+        format!("{what} under {}", l.name())
     }
 
     /// Sets the maximum occluder distance (finite and > 0).

@@ -43,6 +43,7 @@ use std::sync::Arc;
 
 use brdf::Rgb;
 use glam::DVec3;
+use rayon::prelude::*;
 
 use crate::environment::{LatLongMap, Light, Sky, UniformCap};
 use crate::error::OcclusionError;
@@ -368,7 +369,10 @@ pub fn reference_under(
     };
     let query = Query::lit(integrand.clone(), estimator, light.cloned())?
         .with_max_distance(max_distance)?;
+    // Runs in parallel, each keyed by its index and collected in order: the same value
+    // whatever the number of threads.
     let runs: Vec<f64> = (0..NUMERICAL_RUNS)
+        .into_par_iter()
         .map(|r| {
             let key = seed::key(seed, &[0x5EF_E2E1CE, r as u64]);
             query.estimate(scene, point, SOBOL_MAX_SAMPLES, key).map(|v| v.mean())

@@ -31,7 +31,7 @@
 use std::f64::consts::{PI, TAU};
 
 use brdf::Rgb;
-use brdf::geometry::spherical_angles;
+use brdf::geometry::azimuth;
 use brdf::warp::Piecewise2D;
 use glam::{DVec2, DVec3};
 
@@ -52,8 +52,17 @@ const TWO_PI_SQUARED: f64 = 2.0 * PI * PI;
 /// ```
 #[inline]
 pub fn direction_to_uv(dir: DVec3) -> DVec2 {
-    let (theta, phi) = spherical_angles(dir);
-    DVec2::new(phi / TAU, theta / PI)
+    uv_with_sin_theta(dir).0
+}
+
+/// (u, v) and sin θ = √(x² + y²) of a unit direction. θ = atan2(sin θ, z), accurate at the
+/// poles and the horizon; √(x² + y²) rather than `hypot` (no overflow is possible for a unit
+/// vector, and it is several times faster).
+#[inline]
+fn uv_with_sin_theta(dir: DVec3) -> (DVec2, f64) {
+    let sin_t = (dir.x * dir.x + dir.y * dir.y).sqrt();
+    let theta = sin_t.atan2(dir.z);
+    (DVec2::new(azimuth(dir) / TAU, theta / PI), sin_t)
 }
 
 /// The unit world direction of map coordinates (u, v): θ = π v, φ = 2π u.
@@ -250,11 +259,11 @@ impl LatLongMap {
     /// The solid-angle density of [`LatLongMap::sample`] at `dir` (0 at the poles).
     #[inline]
     pub fn pdf(&self, dir: DVec3) -> f64 {
-        let sin_t = dir.x.hypot(dir.y);
+        let (uv, sin_t) = uv_with_sin_theta(dir);
         if sin_t <= 0.0 {
             return 0.0;
         }
-        self.distribution.pdf(direction_to_uv(dir)) / (TWO_PI_SQUARED * sin_t)
+        self.distribution.pdf(uv) / (TWO_PI_SQUARED * sin_t)
     }
 
     /// ∫ L dω over the sphere, per channel: Σ pixel × its solid angle (exact for this

@@ -129,7 +129,7 @@ impl Sky {
         check_radiance("Sky.horizon", params.horizon)?;
         check_radiance("Sky.ground", params.ground)?;
         check_radiance("Sky.sun_irradiance", params.sun_irradiance)?;
-        if !(params.sun_elevation.abs() <= 90.0) {
+        if params.sun_elevation.is_nan() || params.sun_elevation.abs() > 90.0 {
             return Err(OcclusionError::Config(format!(
                 "Sky.sun_elevation = {}°: must be in [−90, 90]",
                 params.sun_elevation

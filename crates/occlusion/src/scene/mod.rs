@@ -25,6 +25,7 @@ pub const BUILTIN_SCENES: &[(&str, &str)] = &[
     ("lone-sphere", include_str!("../../../../data/scenes/lone-sphere.ron")),
     ("wall", include_str!("../../../../data/scenes/wall.ron")),
     ("showcase", include_str!("../../../../data/scenes/showcase.ron")),
+    ("outdoor", include_str!("../../../../data/scenes/outdoor.ron")),
 ];
 
 /// Mesh files the built-in scenes refer to.
