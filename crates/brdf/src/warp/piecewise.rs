@@ -149,7 +149,7 @@ impl Piecewise1D {
         if self.cdf.len() <= 257 {
             return last_at_most(&self.cdf, u);
         }
-        if !(u >= 0.0) {
+        if u.is_nan() || u < 0.0 {
             return 0;
         }
         let n = self.guide.len() - 1;
@@ -309,9 +309,16 @@ mod tests {
         // ends and inside.
         let peaky: Vec<f64> =
             (0..200).map(|i| if i == 77 { 1e9 } else { (i % 3) as f64 }).collect();
-        let zeros: Vec<f64> = (0..64)
-            .map(|i| if i < 5 || i > 60 || (20..30).contains(&i) { 0.0 } else { 1.0 + i as f64 })
-            .collect();
+        let zeros: Vec<f64> =
+            (0..64)
+                .map(|i| {
+                    if !(5..=60).contains(&i) || (20..30).contains(&i) {
+                        0.0
+                    } else {
+                        1.0 + i as f64
+                    }
+                })
+                .collect();
         let smooth: Vec<f64> = (0..1024).map(|i| 1.0 + (i as f64 * 0.01).sin().abs()).collect();
         for func in [peaky, zeros, smooth, vec![1.0], vec![0.0, 0.0, 3.0]] {
             let d = Piecewise1D::new(&func, 0.0, 1.0).unwrap();
