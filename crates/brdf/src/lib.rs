@@ -51,6 +51,7 @@
 pub mod error;
 pub mod geometry;
 pub mod io;
+pub mod measured;
 mod model;
 pub mod models;
 mod rgb;
