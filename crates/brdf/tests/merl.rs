@@ -35,9 +35,9 @@ fn lambertian_file() -> &'static Path {
 /// Stored values that encode the bin: red = k, green = k + 0.25, blue = −(k + 0.5) for
 /// every tenth bin (negative: unmeasured) and k + 0.5 otherwise.
 fn stored_for(k: usize) -> [f64; 3] {
+    let unmeasured = k.is_multiple_of(10);
     let k = k as f64;
-    let blue = if k as usize % 10 == 0 { -(k + 0.5) } else { k + 0.5 };
-    [k, k + 0.25, blue]
+    [k, k + 0.25, if unmeasured { -(k + 0.5) } else { k + 0.5 }]
 }
 
 fn index_file() -> &'static Path {

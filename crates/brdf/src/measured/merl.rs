@@ -152,7 +152,7 @@ impl fmt::Display for MerlBin {
 /// `floor(90 · sqrt(θh / (π/2)))` clamped to 0…89; 0 for θh ≤ 0 (and NaN).
 #[inline]
 pub fn theta_h_index(theta_h: f64) -> usize {
-    if !(theta_h > 0.0) {
+    if theta_h.is_nan() || theta_h <= 0.0 {
         return 0;
     }
     let x = (theta_h / FRAC_PI_2).sqrt() * THETA_H_BINS as f64;
