@@ -145,3 +145,16 @@ pub fn reference_values() -> Option<serde_json::Value> {
         }
     }
 }
+
+/// The path of `../shared/measured/NAME` (relative to the project root), or `None` with a
+/// message naming the path when it is absent.
+pub fn measured_file(name: &str) -> Option<PathBuf> {
+    let path =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/measured").join(name);
+    if path.is_file() {
+        Some(path)
+    } else {
+        eprintln!("SKIPPED: {} is absent; this real-data test did not run", path.display());
+        None
+    }
+}
