@@ -223,7 +223,7 @@ impl Merl {
             .collect();
         let expected = [THETA_H_BINS as i32, THETA_D_BINS as i32, PHI_D_BINS as i32];
         if dims[..] != expected[..] {
-            let product = dims.iter().map(|&d| i64::from(d)).product::<i64>();
+            let product = dims.iter().map(|&d| i128::from(d)).product::<i128>();
             return Err(err(format!(
                 "header (bytes 0–11): resolutions θh × θd × φd = {} × {} × {} (product \
                  {product}), expected 90 × 90 × 180 (product {BINS}): not a MERL file",
