@@ -13,6 +13,7 @@
 pub mod astm;
 pub mod merl;
 pub mod pbrt_text;
+pub mod resample;
 pub mod rusinkiewicz;
 pub mod scattered;
 pub mod spectral;
