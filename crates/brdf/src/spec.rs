@@ -22,7 +22,8 @@ use crate::{
 /// `Phong(exponent: 100, normalization: Energy)`,
 /// `ModifiedPhong(diffuse: 0.4, specular: 0.5, exponent: 50)`,
 /// `Formula(f: "(n+2)/(2*pi)*max(cos_alpha,0)^n", params: {"n": 10})`,
-/// `Table(path: "data/tables/phong10.ron")`.
+/// `Table(path: "data/tables/phong10.ron")`, `Merl(path: "gold.binary")`,
+/// `Measured(path: "acryl_blue.astm", resample: (theta: 46))`.
 ///
 /// Colours are one number or three; omitted fields take the defaults listed with each variant.
 /// Unknown fields and unknown model names are errors.
@@ -74,6 +75,31 @@ pub enum ModelSpec {
         /// The table file.
         path: PathBuf,
     },
+    /// A MERL `.binary` file ([`crate::measured::merl`]); `interpolation` defaults to
+    /// `Nearest` (or `Trilinear`), `negative_bins` to `Zero` (or `Keep`). A relative path is
+    /// resolved like `Table`'s.
+    Merl {
+        /// The `.binary` file.
+        path: PathBuf,
+        /// How the table is read between bin centres.
+        #[serde(default)]
+        interpolation: crate::measured::merl::MerlInterpolation,
+        /// What unmeasured (negative) bins read as.
+        #[serde(default)]
+        negative_bins: crate::measured::merl::NegativeBins,
+    },
+    /// A scattered measurement (`.astm` or `.brdf`) resampled onto an isotropic table
+    /// ([`crate::measured::resample`]); `resample` defaults to
+    /// `(theta: 32, delta_phi: 64, neighbours: 8, power: 4, parameterization: HalfDifference,
+    /// reciprocity: true, clip_negative_rgb: false)`, any field of which may be given alone. A relative path is resolved
+    /// like `Table`'s.
+    Measured {
+        /// The `.astm` or `.brdf` file.
+        path: PathBuf,
+        /// The resampling parameters.
+        #[serde(default)]
+        resample: crate::measured::resample::ResampleConfig,
+    },
 }
 
 fn white() -> Rgb {
@@ -113,6 +139,9 @@ impl ModelSpec {
                 Box::new(Formula::new(f, &params)?)
             }
             ModelSpec::Table { path } => Box::new(Table::load(&base_dir.join(path))?),
+            ModelSpec::Merl { .. } | ModelSpec::Measured { .. } => {
+                build_noting(self, base_dir, &mut |_| {})?
+            }
         })
     }
 }
@@ -189,11 +218,17 @@ fn load_model_file_noting(
             build_noting(&spec, &base_dir_of(path), note)
         }
         "bin" => Ok(noted_table(Table::load(path)?, path, note)),
+        "binary" => Ok(Box::new(crate::measured::load_merl(path, Default::default(), note)?)),
+        "astm" | "brdf" => {
+            let config = Default::default();
+            Ok(Box::new(crate::measured::load_resampled(path, &config, note)?))
+        }
         _ => Err(BrdfError::format(
             path,
             format!(
                 "unknown model file extension `.{ext}` (expected .ron for a spec or a table, \
-                 .bin for a binary table)"
+                 .bin for a binary table, .binary for MERL, .astm or .brdf for a scattered \
+                 measurement)"
             ),
         )),
     }
@@ -209,6 +244,16 @@ fn build_noting(
         ModelSpec::Table { path } => {
             let path = base_dir.join(path);
             Ok(noted_table(Table::load(&path)?, &path, note))
+        }
+        ModelSpec::Merl { path, interpolation, negative_bins } => {
+            let options = crate::measured::MerlOptions {
+                interpolation: *interpolation,
+                negative_bins: *negative_bins,
+            };
+            Ok(Box::new(crate::measured::load_merl(&base_dir.join(path), options, note)?))
+        }
+        ModelSpec::Measured { path, resample } => {
+            Ok(Box::new(crate::measured::load_resampled(&base_dir.join(path), resample, note)?))
         }
         other => other.build_in(base_dir),
     }

@@ -32,6 +32,23 @@
 //!   interpolates between bin centres in (θh-index space, θd, φd), periodic in φd with period π
 //!   and clamped at the ends of the θ axes.
 //!
+//! # Sampling
+//!
+//! [`Merl::sample`] reuses the sampler of [`Table`]: on first use the MERL table is tabulated
+//! on an isotropic grid ([`SAMPLER_LAYOUT`], 2° in θi and θo, 4° in Δφ), whose per-outgoing-
+//! cell piecewise-constant distribution over (θi, Δφ) follows the data. Since a narrow peak
+//! can fall between the nodes of that grid, the draw is a mixture: with probability
+//! [`COSINE_FRACTION`] cosine-weighted, otherwise from the table, so that
+//!
+//! ```text
+//! pdf(wi, wo) = c · cos θi / π + (1 − c) · pdf_table(wi, wo)
+//! ```
+//!
+//! is exactly the density of the draw and positive wherever f_r · cos θi can be (the weight
+//! f_r cos θi / pdf is bounded by π f_r / c). If the grid cannot be built (values beyond
+//! [`MAX_ABS_VALUE`](crate::models::table::MAX_ABS_VALUE), which no file holds), sampling is
+//! cosine-weighted only.
+//!
 //! ```
 //! use brdf::measured::merl::{Merl, MerlBin};
 //! use brdf::{Brdf, Rgb};
@@ -44,11 +61,13 @@
 use std::f64::consts::{FRAC_PI_2, PI};
 use std::fmt;
 use std::path::Path;
+use std::sync::OnceLock;
 
 use glam::{DVec2, DVec3};
 use serde::{Deserialize, Serialize};
 
 use super::rusinkiewicz::{HalfDiff, directions, half_and_difference};
+use crate::models::table::{Layout, Table};
 use crate::warp::{cosine_hemisphere_pdf, sample_cosine_hemisphere};
 use crate::{Brdf, BrdfError, BrdfSample, Rgb};
 
@@ -66,6 +85,14 @@ pub const HEADER_BYTES: usize = 12;
 pub const FILE_BYTES: usize = HEADER_BYTES + 3 * BINS * 8;
 /// The factors that turn stored values into f_r (sr⁻¹): red, green, blue.
 pub const CHANNEL_SCALE: [f64; 3] = [1.0 / 1500.0, 1.15 / 1500.0, 1.66 / 1500.0];
+
+/// The grid on which [`Merl::sample`] builds its distribution (46 × 46 × 90 nodes: 2°, 2°,
+/// 4°).
+pub const SAMPLER_LAYOUT: Layout = Layout::Isotropic { theta_i: 46, theta_o: 46, delta_phi: 90 };
+
+/// The probability with which [`Merl::sample`] draws cosine-weighted rather than from the
+/// tabulated distribution.
+pub const COSINE_FRACTION: f64 = 0.1;
 
 const CHANNEL_NAMES: [&str; 3] = ["red", "green", "blue"];
 
@@ -149,6 +176,9 @@ impl fmt::Display for MerlBin {
     }
 }
 
+/// The largest `f64` below 1.
+const ONE_BELOW: f64 = crate::warp::ONE_MINUS_EPSILON;
+
 /// `floor(90 · sqrt(θh / (π/2)))` clamped to 0…89; 0 for θh ≤ 0 (and NaN).
 #[inline]
 pub fn theta_h_index(theta_h: f64) -> usize {
@@ -186,6 +216,9 @@ pub struct Merl {
     negative: NegativeBins,
     interpolation: MerlInterpolation,
     source: String,
+    /// The tabulated distribution of [`Merl::sample`], built on first use (`None` if the grid
+    /// cannot be built).
+    sampler: OnceLock<Option<Table>>,
 }
 
 impl fmt::Debug for Merl {
@@ -275,6 +308,7 @@ impl Merl {
             negative: NegativeBins::Zero,
             interpolation: MerlInterpolation::Nearest,
             source: path.display().to_string(),
+            sampler: OnceLock::new(),
         })
     }
 
@@ -300,6 +334,7 @@ impl Merl {
             negative: NegativeBins::Zero,
             interpolation: MerlInterpolation::Nearest,
             source: String::new(),
+            sampler: OnceLock::new(),
         }
     }
 
@@ -334,13 +369,23 @@ impl Merl {
     /// The same table with another policy for unmeasured (negative) bins.
     pub fn with_negative_bins(mut self, policy: NegativeBins) -> Merl {
         self.negative = policy;
+        self.sampler = OnceLock::new();
         self
     }
 
     /// The same table evaluated with another interpolation.
     pub fn with_interpolation(mut self, interpolation: MerlInterpolation) -> Merl {
         self.interpolation = interpolation;
+        self.sampler = OnceLock::new();
         self
+    }
+
+    /// The tabulated distribution of [`Merl::sample`] (see the [module documentation](self)),
+    /// built on first use; `None` when the grid cannot be built.
+    pub fn sampling_table(&self) -> Option<&Table> {
+        self.sampler
+            .get_or_init(|| Table::tabulate(self as &dyn Brdf, SAMPLER_LAYOUT).ok())
+            .as_ref()
     }
 
     /// The same table with another description of where it came from.
@@ -467,15 +512,35 @@ impl Brdf for Merl {
         if wo.z <= 0.0 {
             return None;
         }
-        let wi = sample_cosine_hemisphere(u);
+        let table = self.sampling_table();
+        let wi = match table {
+            Some(t) if u.x >= COSINE_FRACTION => {
+                // Rescaled, (u.x − c)/(1 − c) is uniform on [0, 1) again.
+                let ux = ((u.x - COSINE_FRACTION) / (1.0 - COSINE_FRACTION)).min(ONE_BELOW);
+                t.sample(wo, DVec2::new(ux, u.y))?.wi
+            }
+            Some(_) => {
+                sample_cosine_hemisphere(DVec2::new((u.x / COSINE_FRACTION).min(ONE_BELOW), u.y))
+            }
+            None => sample_cosine_hemisphere(u),
+        };
         if wi.z <= 0.0 {
             return None;
         }
-        BrdfSample::from_eval(wi, cosine_hemisphere_pdf(wi), self.eval(wi, wo) * wi.z)
+        BrdfSample::from_eval(wi, self.pdf(wi, wo), self.eval(wi, wo) * wi.z)
     }
 
     fn pdf(&self, wi: DVec3, wo: DVec3) -> f64 {
-        if wi.z <= 0.0 || wo.z <= 0.0 { 0.0 } else { cosine_hemisphere_pdf(wi) }
+        if wi.z <= 0.0 || wo.z <= 0.0 {
+            return 0.0;
+        }
+        match self.sampling_table() {
+            Some(t) => {
+                COSINE_FRACTION * cosine_hemisphere_pdf(wi)
+                    + (1.0 - COSINE_FRACTION) * t.pdf(wi, wo)
+            }
+            None => cosine_hemisphere_pdf(wi),
+        }
     }
 
     fn is_isotropic(&self) -> bool {

@@ -23,7 +23,75 @@ pub use scattered::{MeasuredPoint, Measurement};
 
 use std::path::Path;
 
-use crate::BrdfError;
+use crate::{BrdfError, Table};
+use merl::{MerlInterpolation, NegativeBins};
+use resample::ResampleConfig;
+
+/// How a MERL file is read ([`merl`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct MerlOptions {
+    /// Nearest bin (the default) or trilinear.
+    pub interpolation: MerlInterpolation,
+    /// What unmeasured (negative) bins read as.
+    pub negative_bins: NegativeBins,
+}
+
+/// Reads a MERL file with `options`, telling `note` how many bins hold negative (unmeasured)
+/// values and what they read as.
+pub fn load_merl(
+    path: &Path,
+    options: MerlOptions,
+    note: &mut dyn FnMut(String),
+) -> Result<Merl, BrdfError> {
+    let merl = Merl::load(path)?
+        .with_interpolation(options.interpolation)
+        .with_negative_bins(options.negative_bins);
+    let [r, g, b] = merl.negative_bins();
+    if r + g + b > 0 {
+        let policy = match options.negative_bins {
+            NegativeBins::Zero => "read as 0 (policy Zero)",
+            NegativeBins::Keep => {
+                "kept as they are (policy Keep: a positivity check will report them)"
+            }
+        };
+        note(format!(
+            "{}: {r} red, {g} green and {b} blue bins of {} hold negative (unmeasured) values, {policy}",
+            path.display(),
+            merl::BINS
+        ));
+    }
+    Ok(merl)
+}
+
+/// Reads a scattered measurement (`.astm` or `.brdf`) and resamples it onto a table with
+/// `config`, telling `note` the leave-one-out error and how many nodes lie outside the
+/// measured range.
+pub fn load_resampled(
+    path: &Path,
+    config: &ResampleConfig,
+    note: &mut dyn FnMut(String),
+) -> Result<Table, BrdfError> {
+    let measurement = load_scattered(path)?;
+    let (table, report) = resample::resample(&measurement, config)?;
+    let [(lo_i, hi_i), (lo_o, hi_o)] = report.theta_range;
+    let deg = crate::geometry::degrees;
+    note(format!(
+        "{}: {} points resampled onto {} nodes ({} outside the measured θi {:.1}°–{:.1}°, θo \
+         {:.1}°–{:.1}°, clamped); leave-one-out error: median {:.2} % (brighter half), \
+         normalized RMS {:.3}",
+        path.display(),
+        report.points,
+        report.nodes,
+        report.clamped_nodes,
+        deg(lo_i),
+        deg(hi_i),
+        deg(lo_o),
+        deg(hi_o),
+        100.0 * report.leave_one_out.median_relative,
+        report.leave_one_out.normalized_rms
+    ));
+    Ok(table)
+}
 
 /// Reads a scattered measurement, `.astm` or `.brdf`, chosen by the extension of `path`.
 pub fn load_scattered(path: &Path) -> Result<Measurement, BrdfError> {

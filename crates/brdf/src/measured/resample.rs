@@ -51,7 +51,8 @@ use serde::{Deserialize, Serialize};
 use super::rusinkiewicz::half_and_difference;
 use super::scattered::Measurement;
 use crate::geometry::spherical_direction;
-use crate::{BrdfError, Rgb};
+use crate::models::table::{Channels, Layout, Table};
+use crate::{Brdf, BrdfError, Rgb};
 
 /// How configurations are mapped to R⁶ for the neighbour search (see the
 /// [module documentation](self)).
@@ -101,6 +102,11 @@ pub struct ResampleConfig {
     pub parameterization: Parameterization,
     /// Enter every measurement also as its reciprocal (default true).
     pub reciprocity: bool,
+    /// Clamp negative measured RGB channels to 0 before interpolating (default false: kept,
+    /// so a positivity check reports them). Saturated colours outside the sRGB gamut — the
+    /// blue Cornell samples — have slightly negative red channels; RGL's reference reader
+    /// clips such values.
+    pub clip_negative_rgb: bool,
 }
 
 impl Default for ResampleConfig {
@@ -112,6 +118,7 @@ impl Default for ResampleConfig {
             power: 4.0,
             parameterization: Parameterization::HalfDifference,
             reciprocity: true,
+            clip_negative_rgb: false,
         }
     }
 }
@@ -275,7 +282,11 @@ impl Interpolator {
         }
         Ok(Interpolator {
             tree: RTree::bulk_load(entries),
-            values: measurement.points.iter().map(|p| p.rgb).collect(),
+            values: measurement
+                .points
+                .iter()
+                .map(|p| if config.clip_negative_rgb { p.rgb.map(|c| c.max(0.0)) } else { p.rgb })
+                .collect(),
             theta_range: ranges,
             config: *config,
         })
@@ -393,4 +404,89 @@ impl Interpolator {
         }
         (data, clamped)
     }
+}
+
+/// What [`resample`] did: the measured range, the clamped nodes and the errors.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ResampleReport {
+    /// The measurement's file.
+    pub source: String,
+    /// The number of measured points.
+    pub points: usize,
+    /// The parameters used.
+    pub config: ResampleConfig,
+    /// `[θi range, θo range]` covered by the (symmetrized) measurements, radians.
+    pub theta_range: [(f64, f64); 2],
+    /// The number of table nodes.
+    pub nodes: usize,
+    /// How many of them lie outside the measured θ range (their θ was clamped).
+    pub clamped_nodes: usize,
+    /// Every measurement predicted from the others.
+    pub leave_one_out: FitError,
+    /// The finished table (interpolated between its nodes) at the measured points.
+    pub table_residual: FitError,
+}
+
+/// Resamples `measurement` onto an isotropic RGB [`Table`] with `config.theta` nodes on θi and
+/// θo and `config.delta_phi` on Δφ, by the method of the [module documentation](self).
+///
+/// ```no_run
+/// use brdf::measured::{astm, resample::{resample, ResampleConfig}};
+/// let m = astm::load(std::path::Path::new("../shared/measured/acryl_blue.astm"))?;
+/// let (table, report) = resample(&m, &ResampleConfig::default())?;
+/// println!("leave-one-out median relative error {:.2}%", 100.0 * report.leave_one_out.median_relative);
+/// # Ok::<(), brdf::BrdfError>(())
+/// ```
+pub fn resample(
+    measurement: &Measurement,
+    config: &ResampleConfig,
+) -> Result<(Table, ResampleReport), BrdfError> {
+    resample_with(measurement, config, &mut |_, _| {})
+}
+
+/// [`resample`], calling `progress(done, total)` as nodes are computed.
+pub fn resample_with(
+    measurement: &Measurement,
+    config: &ResampleConfig,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<(Table, ResampleReport), BrdfError> {
+    let interp = Interpolator::new(measurement, config)?;
+    let layout = Layout::Isotropic {
+        theta_i: config.theta,
+        theta_o: config.theta,
+        delta_phi: config.delta_phi,
+    };
+    layout.validate(3).map_err(BrdfError::Table)?;
+    let (data, clamped_nodes) = interp.grid_values(config.theta, config.delta_phi, progress);
+    let name = measurement.header_value("SAMPLE_NAME").map_or(String::new(), |n| format!(" ({n})"));
+    let source = format!(
+        "{}{name}, resampled: {} nearest, power {}, {:?}{}",
+        measurement.source,
+        config.neighbours,
+        config.power,
+        config.parameterization,
+        match (config.reciprocity, config.clip_negative_rgb) {
+            (true, true) => ", reciprocal copies, negative RGB clipped",
+            (true, false) => ", reciprocal copies",
+            (false, true) => ", negative RGB clipped",
+            (false, false) => "",
+        }
+    );
+    let table = Table::new(layout, Channels::Rgb, data, source)?;
+    let mut residual = FitAccumulator::default();
+    for p in &measurement.points {
+        let (wi, wo) = p.directions();
+        residual.add(p.rgb, table.eval(wi, wo), p.line);
+    }
+    let report = ResampleReport {
+        source: measurement.source.clone(),
+        points: measurement.points.len(),
+        config: *config,
+        theta_range: interp.theta_range(),
+        nodes: config.theta * config.theta * config.delta_phi,
+        clamped_nodes,
+        leave_one_out: interp.leave_one_out(measurement),
+        table_residual: residual.finish(),
+    };
+    Ok((table, report))
 }
