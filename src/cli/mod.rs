@@ -1,6 +1,7 @@
 //! The subcommands, one module each, and what they share: argument parsing and errors.
 
 pub mod args;
+mod convert;
 mod eval;
 mod sample;
 mod tabulate;
@@ -25,6 +26,7 @@ enum Command {
     Eval(eval::EvalArgs),
     Sample(sample::SampleArgs),
     Tabulate(tabulate::TabulateArgs),
+    Convert(convert::ConvertArgs),
 }
 
 /// Runs one command line.
@@ -33,6 +35,7 @@ pub fn run(cli: Cli) -> Result<ExitCode, CliError> {
         Command::Eval(a) => eval::run(a),
         Command::Sample(a) => sample::run(a),
         Command::Tabulate(a) => tabulate::run(a),
+        Command::Convert(a) => convert::run(a),
     }
 }
 

@@ -224,8 +224,18 @@ fn tabulated_model_round_trips_through_bytes() {
         brdf::PhongNormalization::Energy,
     )
     .unwrap();
-    let merl = Merl::tabulate(&model, Rgb::ZERO).unwrap();
+    let merl = Merl::tabulate(&model).unwrap();
     let back = Merl::from_bytes(&merl.to_bytes(), Path::new("generated.binary")).unwrap();
+    // Bins whose centre is below the horizon are marked unmeasured (−1), read as 0.
+    let below = (0..BINS).filter(|&k| {
+        let (wi, wo) = MerlBin::from_index(k).centre_directions();
+        wi.z <= 0.0 || wo.z <= 0.0
+    });
+    let below = below.count();
+    assert!(below > 0);
+    assert_eq!(back.negative_bins(), [below; 3]);
+    let k = (0..BINS).find(|&k| MerlBin::from_index(k).centre_directions().1.z <= 0.0).unwrap();
+    assert_eq!(back.stored(MerlBin::from_index(k)), [-1.0; 3]);
     for k in [12_345, 400_000, 1_000_000] {
         let (wi, wo) = MerlBin::from_index(k).centre_directions();
         if wi.z > 0.0 && wo.z > 0.0 {
@@ -287,7 +297,7 @@ fn glossy_merl() -> &'static Merl {
             brdf::PhongNormalization::Energy,
         )
         .unwrap();
-        Merl::tabulate(&model, Rgb::ZERO).unwrap()
+        Merl::tabulate(&model).unwrap()
     })
 }
 

@@ -338,16 +338,17 @@ impl Merl {
         }
     }
 
-    /// Tabulates `model` at the centre of every bin ([`MerlBin::centre_directions`]); bins
-    /// whose centre lies below the horizon get `below_horizon` (the database stores −1 there,
-    /// i.e. `Rgb::splat(-1.0)` times the channel scales, for unmeasured bins). Model values
+    /// Tabulates `model` at the centre of every bin ([`MerlBin::centre_directions`]). Bins
+    /// whose centre lies below the horizon store −1 in every channel, the database's mark of
+    /// an unmeasured bin (read as 0 under the default [`NegativeBins::Zero`]). Model values
     /// that are not finite are an error naming the bin.
-    pub fn tabulate(model: &dyn Brdf, below_horizon: Rgb) -> Result<Merl, BrdfError> {
+    pub fn tabulate(model: &dyn Brdf) -> Result<Merl, BrdfError> {
+        let unmeasured = Rgb::new(-CHANNEL_SCALE[0], -CHANNEL_SCALE[1], -CHANNEL_SCALE[2]);
         let mut bad = None;
         let merl = Merl::from_fn(|bin| {
             let (wi, wo) = bin.centre_directions();
             if wi.z <= 0.0 || wo.z <= 0.0 {
-                return below_horizon;
+                return unmeasured;
             }
             let f = model.eval(wi, wo);
             if !f.is_finite() && bad.is_none() {
