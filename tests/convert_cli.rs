@@ -100,8 +100,8 @@ fn tables_and_merl_files_convert_both_ways() {
         brdf::geometry::spherical_direction(0.3, 2.0),
     );
     let expected = [0.5, 0.4, 0.3].map(|a| a / std::f64::consts::PI);
-    for c in 0..3 {
-        assert!((f.0[c] - expected[c]).abs() < 1e-12, "{f}");
+    for (got, want) in f.0.iter().zip(expected) {
+        assert!((got - want).abs() < 1e-12, "{f}");
     }
     // The MERL file is a MODEL too.
     let o = brdfkit(&["eval", s(&merl), "--wi", "20,0", "--wo", "30,90", "--degrees"]);
