@@ -66,7 +66,7 @@ use std::sync::OnceLock;
 use glam::{DVec2, DVec3};
 use serde::{Deserialize, Serialize};
 
-use super::rusinkiewicz::{HalfDiff, directions, half_and_difference};
+use super::rusinkiewicz::{HalfDiff, directions, isotropic_angles, isotropic_cosines};
 use crate::models::table::{Layout, Table};
 use crate::warp::{cosine_hemisphere_pdf, sample_cosine_hemisphere};
 use crate::{Brdf, BrdfError, BrdfSample, Rgb};
@@ -187,6 +187,65 @@ pub fn theta_h_index(theta_h: f64) -> usize {
     }
     let x = (theta_h / FRAC_PI_2).sqrt() * THETA_H_BINS as f64;
     (x as usize).min(THETA_H_BINS - 1)
+}
+
+/// The cosines of the bin boundaries, decreasing: `[k]` is the cosine of the lower end of θh
+/// (or θd) bin k, `[90]` that of the upper end of bin 89 (π/2).
+struct CosineBounds {
+    theta_h: [f64; THETA_H_BINS + 1],
+    theta_d: [f64; THETA_D_BINS + 1],
+}
+
+static COSINE_BOUNDS: std::sync::LazyLock<CosineBounds> = std::sync::LazyLock::new(|| {
+    let mut b = CosineBounds { theta_h: [0.0; THETA_H_BINS + 1], theta_d: [0.0; THETA_D_BINS + 1] };
+    for k in 0..=THETA_H_BINS {
+        let t = k as f64 / THETA_H_BINS as f64;
+        b.theta_h[k] = (t * t * FRAC_PI_2).cos();
+    }
+    for k in 0..=THETA_D_BINS {
+        b.theta_d[k] = (k as f64 / THETA_D_BINS as f64 * FRAC_PI_2).cos();
+    }
+    b
+});
+
+/// acos to ~7·10⁻⁵ rad on [−1, 1] (Abramowitz & Stegun 4.4.45), a first guess only.
+#[inline]
+fn acos_guess(x: f64) -> f64 {
+    let a = x.abs();
+    let r =
+        (1.0 - a).sqrt() * (1.570_728_8 + a * (-0.212_114_4 + a * (0.074_261_0 - 0.018_729_3 * a)));
+    if x < 0.0 { std::f64::consts::PI - r } else { r }
+}
+
+/// The bin `k` with `bounds[k] ≥ c > bounds[k + 1]` (the bin of acos c), from the guess `k`:
+/// exact whatever the guess, a step or two from a good one.
+#[inline]
+fn walk_to_bin(bounds: &[f64], c: f64, guess: usize) -> usize {
+    let last = bounds.len() - 2;
+    let mut k = guess.min(last);
+    while k > 0 && c > bounds[k] {
+        k -= 1;
+    }
+    while k < last && c <= bounds[k + 1] {
+        k += 1;
+    }
+    k
+}
+
+/// [`theta_h_index`] of `acos(cos_h)`, found by comparing `cos_h` with the cosines of the
+/// bin boundaries rather than computing acos: the same bin except for an angle within
+/// rounding of a boundary.
+#[inline]
+pub fn theta_h_index_from_cos(cos_h: f64) -> usize {
+    let guess = theta_h_index(acos_guess(cos_h));
+    walk_to_bin(&COSINE_BOUNDS.theta_h, cos_h, guess)
+}
+
+/// [`theta_d_index`] of `acos(cos_d)`, like [`theta_h_index_from_cos`].
+#[inline]
+pub fn theta_d_index_from_cos(cos_d: f64) -> usize {
+    let guess = theta_d_index(acos_guess(cos_d));
+    walk_to_bin(&COSINE_BOUNDS.theta_d, cos_d, guess)
 }
 
 /// `floor(θd / (π/2) · 90)` clamped to 0…89.
@@ -470,6 +529,43 @@ impl Merl {
     }
 }
 
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The bins found from cosines are those of the reference formulas on `acos`, except for
+    /// angles within 10⁻¹² rad of a boundary (where acos's own rounding decides).
+    #[test]
+    fn bins_from_cosines_match_the_reference_formulas() {
+        let near_boundary = |theta: f64, bounds: &dyn Fn(usize) -> f64| {
+            (0..=90).any(|k| (theta - bounds(k)).abs() < 1e-12)
+        };
+        let hb = |k: usize| (k as f64 / 90.0).powi(2) * FRAC_PI_2;
+        let db = |k: usize| k as f64 / 90.0 * FRAC_PI_2;
+        let mut cosines: Vec<f64> = (0..=200_000).map(|i| i as f64 / 200_000.0).collect();
+        // Exactly on, and one ulp either side of, every boundary.
+        for k in 0..=90 {
+            for b in [hb(k).cos(), db(k).cos()] {
+                cosines.extend([
+                    b,
+                    f64::from_bits(b.to_bits() + 1),
+                    f64::from_bits(b.to_bits() - 1),
+                ]);
+            }
+        }
+        cosines.extend([1.0, 0.0, 1e-300, 1.0 - f64::EPSILON]);
+        for c in cosines.into_iter().filter(|c| (0.0..=1.0).contains(c)) {
+            let theta = c.acos();
+            if !near_boundary(theta, &hb) {
+                assert_eq!(theta_h_index_from_cos(c), theta_h_index(theta), "cos θh = {c}");
+            }
+            if !near_boundary(theta, &db) {
+                assert_eq!(theta_d_index_from_cos(c), theta_d_index(theta), "cos θd = {c}");
+            }
+        }
+    }
+}
+
 impl Brdf for Merl {
     fn name(&self) -> String {
         let source =
@@ -497,15 +593,20 @@ impl Brdf for Merl {
         if wi.z <= 0.0 || wo.z <= 0.0 {
             return Rgb::ZERO;
         }
-        let (h, d) = half_and_difference(wi, wo);
-        let theta_h = h.x.hypot(h.y).atan2(h.z);
-        let theta_d = d.x.hypot(d.y).atan2(d.z);
-        let phi_d = d.y.atan2(d.x);
         match self.interpolation {
             MerlInterpolation::Nearest => {
-                self.bin_value(MerlBin::containing(theta_h, theta_d, phi_d).index())
+                let (cos_h, cos_d, phi_d) = isotropic_cosines(wi, wo);
+                let bin = MerlBin {
+                    theta_h: theta_h_index_from_cos(cos_h),
+                    theta_d: theta_d_index_from_cos(cos_d),
+                    phi_d: phi_d_index(phi_d),
+                };
+                self.bin_value(bin.index())
             }
-            MerlInterpolation::Trilinear => self.trilinear(theta_h, theta_d, phi_d),
+            MerlInterpolation::Trilinear => {
+                let (theta_h, theta_d, phi_d) = isotropic_angles(wi, wo);
+                self.trilinear(theta_h, theta_d, phi_d)
+            }
         }
     }
 

@@ -61,13 +61,48 @@ impl HalfDiff {
 #[inline]
 pub fn half_and_difference(wi: DVec3, wo: DVec3) -> (DVec3, DVec3) {
     let h = (wi + wo).normalize();
-    let sin_h = h.x.hypot(h.y);
+    // Unit vectors: no overflow to guard against, so a plain square root (hypot is slower).
+    let sin_h = (h.x * h.x + h.y * h.y).sqrt();
     let (cos_ph, sin_ph) = if sin_h > 0.0 { (h.x / sin_h, h.y / sin_h) } else { (1.0, 0.0) };
     // Rotation about +z by −φh.
     let t = DVec3::new(wi.x * cos_ph + wi.y * sin_ph, wi.y * cos_ph - wi.x * sin_ph, wi.z);
     // Rotation about +y by −θh (cos θh = h.z, sin θh = |h_xy|).
     let d = DVec3::new(t.x * h.z - t.z * sin_h, t.y, t.z * h.z + t.x * sin_h);
     (h, d)
+}
+
+/// `(cos θh, cos θd, φd)` of `(wi, wo)` (φh is not needed by an isotropic table) with as
+/// little arithmetic as possible — the same values as [`HalfDiff::from_directions`] to
+/// rounding:
+///
+/// - with `H = wi + wo` unnormalized, `cos θh = H_z / |H|` and, since rotations preserve dot
+///   products, `cos θd = d_z = wi · H / |H|`;
+/// - `d_x`, `d_y` scaled by the positive factor `|H_xy| |H|`, which leaves `atan2` unchanged:
+///   `d_y ∝ (wi_y H_x − wi_x H_y) |H|`, `d_x ∝ (wi_x H_x + wi_y H_y) H_z − wi_z |H_xy|²`.
+#[inline]
+pub fn isotropic_cosines(wi: DVec3, wo: DVec3) -> (f64, f64, f64) {
+    let h = wi + wo;
+    let len = h.length();
+    let xy2 = h.x * h.x + h.y * h.y;
+    let cos_h = (h.z / len).clamp(-1.0, 1.0);
+    let cos_d = (wi.dot(h) / len).clamp(-1.0, 1.0);
+    let phi_d = if xy2 > 0.0 {
+        let dy = (wi.y * h.x - wi.x * h.y) * len;
+        let dx = (wi.x * h.x + wi.y * h.y) * h.z - wi.z * xy2;
+        dy.atan2(dx)
+    } else {
+        // h = +z: φh = 0 and d = wi.
+        wi.y.atan2(wi.x)
+    };
+    (cos_h, cos_d, phi_d)
+}
+
+/// `(θh, θd, φd)` of `(wi, wo)` from [`isotropic_cosines`], the θ's by `acos` as in the MERL
+/// reference reader.
+#[inline]
+pub fn isotropic_angles(wi: DVec3, wo: DVec3) -> (f64, f64, f64) {
+    let (cos_h, cos_d, phi_d) = isotropic_cosines(wi, wo);
+    (cos_h.acos(), cos_d.acos(), phi_d)
 }
 
 /// The pair `(wi, wo)` with the given half/difference angles: the inverse of
@@ -117,6 +152,28 @@ mod tests {
         assert!((hd.theta_h - radians(30.0)).abs() < 1e-15);
         assert!((hd.theta_d - radians(30.0)).abs() < 1e-15);
         assert!(hd.phi_d.abs() < 1e-15);
+    }
+
+    #[test]
+    fn isotropic_angles_agree_with_the_rotations() {
+        for i in 0..40 {
+            for j in 0..40 {
+                let wi = spherical_direction(FRAC_PI_2 * (i as f64 + 0.5) / 40.0, 0.37 * j as f64);
+                let wo = spherical_direction(FRAC_PI_2 * (j as f64 + 0.1) / 40.0, 1.3 * i as f64);
+                let hd = HalfDiff::from_directions(wi, wo);
+                let (th, td, pd) = isotropic_angles(wi, wo);
+                assert!((th - hd.theta_h).abs() < 1e-7, "{th} vs {hd:?}");
+                assert!((td - hd.theta_d).abs() < 1e-7, "{td} vs {hd:?}");
+                if hd.theta_d > 1e-6 && hd.theta_h > 1e-6 {
+                    let diff = (pd - hd.phi_d + PI).rem_euclid(2.0 * PI) - PI;
+                    assert!(diff.abs() < 1e-9, "{pd} vs {hd:?}");
+                }
+            }
+        }
+        // h = +z exactly: φd is the azimuth of wi.
+        let (s, c) = 0.4f64.sin_cos();
+        let (_, _, pd) = isotropic_angles(DVec3::new(0.0, s, c), DVec3::new(0.0, -s, c));
+        assert!((pd - FRAC_PI_2).abs() < 1e-15);
     }
 
     #[test]
