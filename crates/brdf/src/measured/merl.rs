@@ -529,43 +529,6 @@ impl Merl {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// The bins found from cosines are those of the reference formulas on `acos`, except for
-    /// angles within 10⁻¹² rad of a boundary (where acos's own rounding decides).
-    #[test]
-    fn bins_from_cosines_match_the_reference_formulas() {
-        let near_boundary = |theta: f64, bounds: &dyn Fn(usize) -> f64| {
-            (0..=90).any(|k| (theta - bounds(k)).abs() < 1e-12)
-        };
-        let hb = |k: usize| (k as f64 / 90.0).powi(2) * FRAC_PI_2;
-        let db = |k: usize| k as f64 / 90.0 * FRAC_PI_2;
-        let mut cosines: Vec<f64> = (0..=200_000).map(|i| i as f64 / 200_000.0).collect();
-        // Exactly on, and one ulp either side of, every boundary.
-        for k in 0..=90 {
-            for b in [hb(k).cos(), db(k).cos()] {
-                cosines.extend([
-                    b,
-                    f64::from_bits(b.to_bits() + 1),
-                    f64::from_bits(b.to_bits() - 1),
-                ]);
-            }
-        }
-        cosines.extend([1.0, 0.0, 1e-300, 1.0 - f64::EPSILON]);
-        for c in cosines.into_iter().filter(|c| (0.0..=1.0).contains(c)) {
-            let theta = c.acos();
-            if !near_boundary(theta, &hb) {
-                assert_eq!(theta_h_index_from_cos(c), theta_h_index(theta), "cos θh = {c}");
-            }
-            if !near_boundary(theta, &db) {
-                assert_eq!(theta_d_index_from_cos(c), theta_d_index(theta), "cos θd = {c}");
-            }
-        }
-    }
-}
-
 impl Brdf for Merl {
     fn name(&self) -> String {
         let source =
@@ -647,5 +610,42 @@ impl Brdf for Merl {
 
     fn is_isotropic(&self) -> bool {
         true
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The bins found from cosines are those of the reference formulas on `acos`, except for
+    /// angles within 10⁻¹² rad of a boundary (where acos's own rounding decides).
+    #[test]
+    fn bins_from_cosines_match_the_reference_formulas() {
+        let near_boundary = |theta: f64, bounds: &dyn Fn(usize) -> f64| {
+            (0..=90).any(|k| (theta - bounds(k)).abs() < 1e-12)
+        };
+        let hb = |k: usize| (k as f64 / 90.0).powi(2) * FRAC_PI_2;
+        let db = |k: usize| k as f64 / 90.0 * FRAC_PI_2;
+        let mut cosines: Vec<f64> = (0..=200_000).map(|i| i as f64 / 200_000.0).collect();
+        // Exactly on, and one ulp either side of, every boundary.
+        for k in 0..=90 {
+            for b in [hb(k).cos(), db(k).cos()] {
+                cosines.extend([
+                    b,
+                    f64::from_bits(b.to_bits() + 1),
+                    f64::from_bits(b.to_bits() - 1),
+                ]);
+            }
+        }
+        cosines.extend([1.0, 0.0, 1e-300, 1.0 - f64::EPSILON]);
+        for c in cosines.into_iter().filter(|c| (0.0..=1.0).contains(c)) {
+            let theta = c.acos();
+            if !near_boundary(theta, &hb) {
+                assert_eq!(theta_h_index_from_cos(c), theta_h_index(theta), "cos θh = {c}");
+            }
+            if !near_boundary(theta, &db) {
+                assert_eq!(theta_d_index_from_cos(c), theta_d_index(theta), "cos θd = {c}");
+            }
+        }
     }
 }
