@@ -1,8 +1,12 @@
 //! The subcommands, one module each, and what they share: argument parsing and errors.
 
 pub mod args;
+mod converge;
 mod convert;
 mod eval;
+mod progress;
+mod render;
+mod reproduce;
 mod sample;
 mod tabulate;
 
@@ -27,6 +31,9 @@ enum Command {
     Sample(sample::SampleArgs),
     Tabulate(tabulate::TabulateArgs),
     Convert(convert::ConvertArgs),
+    Render(render::RenderArgs),
+    Converge(converge::ConvergeArgs),
+    Reproduce(reproduce::ReproduceArgs),
 }
 
 /// Runs one command line.
@@ -36,6 +43,9 @@ pub fn run(cli: Cli) -> Result<ExitCode, CliError> {
         Command::Sample(a) => sample::run(a),
         Command::Tabulate(a) => tabulate::run(a),
         Command::Convert(a) => convert::run(a),
+        Command::Render(a) => render::run(a),
+        Command::Converge(a) => converge::run(a),
+        Command::Reproduce(a) => reproduce::run(a),
     }
 }
 
@@ -48,6 +58,12 @@ pub enum CliError {
     /// A model could not be built or loaded: exit code 2.
     #[error(transparent)]
     Brdf(#[from] brdf::BrdfError),
+    /// A scene, an estimator or a study/render setting is invalid: exit code 2.
+    #[error(transparent)]
+    Occlusion(#[from] occlusion::OcclusionError),
+    /// A plot could not be drawn or written: exit code 2.
+    #[error(transparent)]
+    Plot(#[from] crate::plot::PlotError),
 }
 
 impl CliError {
