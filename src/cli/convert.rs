@@ -10,7 +10,6 @@ use brdf::measured::resample::{Parameterization, ResampleConfig, resample_with};
 use brdf::measured::{self as measured, load_scattered};
 use brdf::models::table::{Channels, Layout, Table, TableFormat};
 use brdf::{Brdf, geometry::degrees};
-use indicatif::{ProgressBar, ProgressStyle};
 
 use super::CliError;
 use super::args::{direction_text, warn};
@@ -111,16 +110,6 @@ fn parse_resolution(text: &str) -> Result<(usize, usize), CliError> {
     Ok((theta, delta_phi))
 }
 
-fn progress_bar(what: &str) -> ProgressBar {
-    let bar = ProgressBar::new(0);
-    if let Ok(style) =
-        ProgressStyle::with_template(&format!("{what} {{bar:40}} {{pos}}/{{len}}, {{elapsed}}"))
-    {
-        bar.set_style(style);
-    }
-    bar
-}
-
 pub fn run(a: ConvertArgs) -> Result<ExitCode, CliError> {
     let output = output_kind(&a.output)?;
     let resolution = a.resolution.as_deref().map(parse_resolution).transpose()?;
@@ -145,7 +134,7 @@ pub fn run(a: ConvertArgs) -> Result<ExitCode, CliError> {
                 clip_negative_rgb: a.clip_negative,
             };
             let measurement = load_scattered(&a.input)?;
-            let bar = progress_bar("resampling");
+            let bar = super::progress::bar(0, "resampling");
             let result = resample_with(&measurement, &config, &mut |done, total| {
                 bar.set_length(total as u64);
                 bar.set_position(done as u64);
@@ -287,7 +276,7 @@ pub fn run(a: ConvertArgs) -> Result<ExitCode, CliError> {
 }
 
 fn tabulate(model: &dyn Brdf, layout: Layout) -> Result<Table, CliError> {
-    let bar = progress_bar("tabulating");
+    let bar = super::progress::bar(0, "tabulating");
     let table = Table::tabulate_with(model, layout, Channels::Rgb, &mut |done, total| {
         bar.set_length(total as u64);
         bar.set_position(done as u64);
