@@ -55,6 +55,12 @@ fn cornell_astm_and_pbrt_brdf_convert_to_the_same_table() {
         assert!(stdout.contains("1439 points") && stdout.contains("leave-one-out"), "{stdout}");
         assert!(stdout.contains("16×16×32"), "{stdout}");
     }
+    // The plane-of-incidence plot.
+    let png = dir.path().join("plane.png");
+    let o = brdfkit(&["convert", s(&astm), s(&a), "--resolution", "16,32", "--plot", s(&png)]);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    assert_eq!(&std::fs::read(&png).unwrap()[..4], b"\x89PNG");
+    fails_with(&["convert", s(&astm), s(&a), "--plot", "plane.jpg"], "must be a .png or .svg");
     // The two files differ only in the source named inside: compare the values.
     let (ta, tb) = (brdf::Table::load(&a).unwrap(), brdf::Table::load(&b).unwrap());
     assert_eq!(ta.values(), tb.values());

@@ -67,6 +67,11 @@ pub struct ConvertArgs {
     /// MERL inputs: interpolate trilinearly between bin centres instead of the nearest bin.
     #[arg(long)]
     trilinear: bool,
+    /// Scattered inputs: also draw the table against the measurements in the plane of
+    /// incidence (a .png or .svg file): f_r (mean of the channels, log scale) against the
+    /// signed θo, positive on the specular side (φo = φi + 180°), for θi = 20°, 40°, 60°, 80°.
+    #[arg(long, value_name = "FILE")]
+    plot: Option<PathBuf>,
 }
 
 enum Output {
@@ -113,6 +118,9 @@ fn parse_resolution(text: &str) -> Result<(usize, usize), CliError> {
 pub fn run(a: ConvertArgs) -> Result<ExitCode, CliError> {
     let output = output_kind(&a.output)?;
     let resolution = a.resolution.as_deref().map(parse_resolution).transpose()?;
+    if let Some(plot) = &a.plot {
+        crate::plot::PlotFormat::of(plot).map_err(|e| CliError::Input(e.to_string()))?;
+    }
     let ext = a.input.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
     let start = Instant::now();
     // A scattered measurement is resampled onto the requested grid: that table is the output.
@@ -168,6 +176,10 @@ pub fn run(a: ConvertArgs) -> Result<ExitCode, CliError> {
                     e.max_abs_measured,
                     e.measured_max
                 );
+            }
+            if let Some(plot) = &a.plot {
+                plot_plane_of_incidence(&measurement, &table, plot)?;
+                println!("plot       {}", plot.display());
             }
             resampled = Some(table.clone());
             Box::new(table)
@@ -273,6 +285,59 @@ pub fn run(a: ConvertArgs) -> Result<ExitCode, CliError> {
         start.elapsed().as_secs_f64()
     );
     Ok(ExitCode::SUCCESS)
+}
+
+/// The plane of incidence of a resampled table and of the measurements that lie in it.
+fn plot_plane_of_incidence(
+    m: &measured::Measurement,
+    table: &Table,
+    path: &Path,
+) -> Result<(), CliError> {
+    use crate::plot::{LineChart, Scale, Series};
+    use brdf::geometry::{radians, spherical_direction};
+    let mut chart = LineChart::new(
+        format!("{}: plane of incidence", m.header_value("SAMPLE_NAME").unwrap_or(&m.source)),
+        "θo (degrees; > 0 on the specular side)",
+        "f_r (sr⁻¹, mean of R, G, B)",
+    )
+    .scales(Scale::Linear, Scale::Log);
+    for theta_i_deg in [20.0, 40.0, 60.0, 80.0] {
+        let ti = radians(theta_i_deg);
+        let wi = spherical_direction(ti, 0.0);
+        let curve: Vec<(f64, f64)> = (-89..=89)
+            .map(|d| {
+                let d = d as f64;
+                let wo = spherical_direction(
+                    radians(d.abs()),
+                    if d >= 0.0 { std::f64::consts::PI } else { 0.0 },
+                );
+                (d, table.eval(wi, wo).mean())
+            })
+            .collect();
+        chart = chart.series(Series::guide(format!("θi = {theta_i_deg}°, table"), curve));
+        // In-plane measurements at this θi: φs within 1° of 0 or 180° from φi.
+        let mut points: Vec<(f64, f64)> = m
+            .points
+            .iter()
+            .filter(|p| (p.theta_i - ti).abs() < radians(0.5))
+            .filter_map(|p| {
+                let dphi = (p.phi_s - p.phi_i).rem_euclid(std::f64::consts::TAU);
+                let side = if dphi < radians(1.0) || dphi > radians(359.0) {
+                    -1.0
+                } else if (dphi - std::f64::consts::PI).abs() < radians(1.0) {
+                    1.0
+                } else {
+                    return None;
+                };
+                Some((side * degrees(p.theta_s), p.rgb.mean()))
+            })
+            .collect();
+        points.sort_by(|a, b| a.0.total_cmp(&b.0));
+        if !points.is_empty() {
+            chart = chart.series(Series::new(format!("θi = {theta_i_deg}°, measured"), points));
+        }
+    }
+    crate::plot::render(path, (1000, 650), &chart).map_err(|e| CliError::Input(e.to_string()))
 }
 
 fn tabulate(model: &dyn Brdf, layout: Layout) -> Result<Table, CliError> {
