@@ -28,6 +28,10 @@
 //!   then reports them). Either way [`Merl::negative_bins`] counts them per channel, and the
 //!   stored values are kept, so [`Merl::write`] writes back exactly what was read.
 //! - **NaN and infinite** values are errors naming the byte offset and the bin.
+//! - **The fold of φd.** In the plane of incidence φd is 0 or ±π, and rounding decides on which
+//!   side of the fold a pair lands: bin 0 or bin 179, here as in the reference. For isotropic
+//!   data the two agree (f(φd) = f(−φd) = f(π − φd)); where a file's bins 0 and 179 differ, a
+//!   reciprocity check probing in-plane pairs reports that difference.
 //! - **Evaluation** is the reference's nearest bin by default; [`MerlInterpolation::Trilinear`]
 //!   interpolates between bin centres in (θh-index space, θd, φd), periodic in φd with period π
 //!   and clamped at the ends of the θ axes.
