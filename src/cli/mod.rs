@@ -2,6 +2,7 @@
 
 pub mod args;
 mod converge;
+mod convert;
 mod eval;
 mod progress;
 mod render;
@@ -29,6 +30,7 @@ enum Command {
     Eval(eval::EvalArgs),
     Sample(sample::SampleArgs),
     Tabulate(tabulate::TabulateArgs),
+    Convert(convert::ConvertArgs),
     Render(render::RenderArgs),
     Converge(converge::ConvergeArgs),
     Reproduce(reproduce::ReproduceArgs),
@@ -40,6 +42,7 @@ pub fn run(cli: Cli) -> Result<ExitCode, CliError> {
         Command::Eval(a) => eval::run(a),
         Command::Sample(a) => sample::run(a),
         Command::Tabulate(a) => tabulate::run(a),
+        Command::Convert(a) => convert::run(a),
         Command::Render(a) => render::run(a),
         Command::Converge(a) => converge::run(a),
         Command::Reproduce(a) => reproduce::run(a),

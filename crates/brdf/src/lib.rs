@@ -52,6 +52,7 @@
 pub mod error;
 pub mod geometry;
 pub mod io;
+pub mod measured;
 mod model;
 pub mod models;
 mod rgb;
