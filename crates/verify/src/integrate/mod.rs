@@ -1,0 +1,369 @@
+//! Deterministic integration of functions of direction over the sphere or the upper
+//! hemisphere.
+//!
+//! Built on the `quadrature` crate's 1-D rules with its pitfalls designed around (measured in
+//! the project's design notes):
+//!
+//! - **Kinks and peaks.** Nested (θ, φ) integration without splitting stalls at 1e-6, and a
+//!   narrow peak inside a panel silently returns ~0. The engine integrates in the lobe's own
+//!   frame ([`LobeHint`] from [`brdf::Brdf::lobe`], or found by a scan when the integrand gives
+//!   none), ends its inner panels exactly at the horizon and breaks its outer panels at the
+//!   horizon kinks and at geometric multiples of the lobe width (see the `sphere` module).
+//! - **Evaluation cap.** A panel whose rule misses its target is bisected.
+//! - **Absolute tolerance only.** A coarse pre-pass estimates ∫|g|, and the targets are that
+//!   times the relative tolerance; a second pass runs when the estimate was off.
+//! - **Non-finite values become 0.** Every evaluation goes through a trap: a NaN or ±∞
+//!   integrand is an [`Err`] naming the direction, never a number.
+//! - **Advisory error estimates.** The integral is computed twice, with the double-exponential
+//!   and the Clenshaw–Curtis rules on their own adaptive panels; the reported error is the
+//!   larger of their difference and the primary rule's own estimate.
+//!
+//! ```
+//! use verify::integrate::{integrate, Domain, IntegrationConfig};
+//! // ∫ over the hemisphere of cos θ = π (the Lambertian normalization 1/π).
+//! let r = integrate(&|w: glam::DVec3| w.z, Domain::UpperHemisphere, None, &IntegrationConfig::default())?;
+//! assert!((r.value - std::f64::consts::PI).abs() < 1e-12 && r.converged);
+//! # Ok::<(), verify::integrate::NonFinite>(())
+//! ```
+
+mod line;
+mod peak;
+mod sphere;
+mod trap;
+
+pub use line::{LineEstimate, Rule, integrate_line, integrate_panels, support_panels};
+use line::inside;
+pub use trap::NonFinite;
+
+use brdf::LobeHint;
+use glam::DVec3;
+use rayon::prelude::*;
+use serde::Serialize;
+
+use sphere::{LobeFrame, Region};
+use trap::Trap;
+
+/// The set of directions integrated over.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Domain {
+    /// All directions (4π sr).
+    Sphere,
+    /// The directions with `w.z > 0` (2π sr).
+    UpperHemisphere,
+}
+
+impl Domain {
+    /// The solid angle of the domain.
+    pub fn solid_angle(self) -> f64 {
+        match self {
+            Domain::Sphere => 4.0 * std::f64::consts::PI,
+            Domain::UpperHemisphere => std::f64::consts::TAU,
+        }
+    }
+}
+
+/// How accurately and how an integral is computed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct IntegrationConfig {
+    /// The target error relative to ∫|g|.
+    pub rel_tol: f64,
+    /// An absolute floor under the target (for integrals that are 0).
+    pub abs_tol: f64,
+    /// The primary rule.
+    pub rule: Rule,
+    /// Compute the integral a second time with the other rule and report the difference.
+    pub cross_check: bool,
+    /// How many times a 1-D panel may be bisected.
+    pub max_depth: u32,
+    /// Without a hint, scan the integrand for a peak and split around it.
+    pub discover_peak: bool,
+    /// Integrate the outer panels in parallel (rayon).
+    pub parallel: bool,
+}
+
+impl Default for IntegrationConfig {
+    fn default() -> Self {
+        IntegrationConfig {
+            rel_tol: 1e-11,
+            abs_tol: 1e-15,
+            rule: Rule::ClenshawCurtis,
+            cross_check: true,
+            max_depth: 12,
+            discover_peak: true,
+            parallel: true,
+        }
+    }
+}
+
+impl IntegrationConfig {
+    /// The same configuration without the cross-check pass (half the work; for searches whose
+    /// final value is cross-checked separately).
+    pub fn without_cross_check(self) -> Self {
+        IntegrationConfig { cross_check: false, ..self }
+    }
+
+    /// The same configuration with another relative tolerance.
+    pub fn with_rel_tol(self, rel_tol: f64) -> Self {
+        IntegrationConfig { rel_tol, ..self }
+    }
+}
+
+/// An integral with its error estimate.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Integral {
+    /// The value (from the primary rule).
+    pub value: f64,
+    /// The larger of the primary rule's own estimate and the difference from the cross-check.
+    pub error_estimate: f64,
+    /// The value given by the cross-check rule, when it ran.
+    pub cross_check: Option<f64>,
+    /// Integrand evaluations, both passes and the peak scan included.
+    pub evaluations: u64,
+    /// True when `error_estimate` is within the requested tolerance (and, without a
+    /// cross-check, every panel met its target).
+    pub converged: bool,
+    /// True when some panel of the primary pass still missed its target at the maximum
+    /// bisection depth (an unaligned kink or discontinuity); the cross-check then says how
+    /// much that matters.
+    pub exhausted: bool,
+}
+
+impl Integral {
+    /// The error estimate relative to |value| (∞ for a zero value with a non-zero error).
+    pub fn relative_error(&self) -> f64 {
+        if self.error_estimate == 0.0 { 0.0 } else { self.error_estimate / self.value.abs() }
+    }
+}
+
+/// ∫ g(w) dω over `domain`.
+///
+/// `hint` is the lobe of `g` (for a BRDF, [`brdf::Brdf::lobe`]); without one the integrand is
+/// scanned for a peak (when `config.discover_peak`). A non-finite value of `g` anywhere the
+/// engine looks is an error carrying the direction.
+pub fn integrate<F>(
+    g: &F,
+    domain: Domain,
+    hint: Option<LobeHint>,
+    config: &IntegrationConfig,
+) -> Result<Integral, NonFinite>
+where
+    F: Fn(DVec3) -> f64 + Sync + ?Sized,
+{
+    let mut evaluations = 0;
+    // A model's own hint aligns the panels with its kinks; without one, the inner panels are
+    // also cut at the edges of the integrand's support.
+    let split_support = hint.is_none();
+    let hint = match hint {
+        Some(h) => Some(h),
+        None if config.discover_peak => {
+            let trap = Trap::new(g);
+            let found = peak::discover(&trap, domain);
+            evaluations += trap.evaluations();
+            if let Some(bad) = trap.tripped() {
+                return Err(bad);
+            }
+            found
+        }
+        None => None,
+    };
+    let frame = LobeFrame::new(hint.map_or(DVec3::Z, |h| h.axis));
+    let width = hint.map(|h| h.width);
+    let regions: &[Region] = match domain {
+        Domain::Sphere => &[Region::Upper, Region::Lower],
+        Domain::UpperHemisphere => &[Region::Upper],
+    };
+    let plan: Vec<(Region, Vec<f64>)> =
+        regions.iter().map(|&r| (r, frame.alpha_breaks(r, width))).collect();
+
+    let (panels, n) = coarse_panels(g, &frame, &plan)?;
+    evaluations += n;
+    let magnitude: f64 = panels.iter().map(|p| p.magnitude).sum();
+    let mut target = (config.rel_tol * magnitude).max(config.abs_tol);
+    let mut primary = nested(g, &frame, &panels, target, config.rule, split_support, config)?;
+    evaluations += primary.evaluations;
+    let wanted = (config.rel_tol * primary.value.abs()).max(config.abs_tol);
+    if target > 2.0 * wanted {
+        // The coarse pass overestimated the integral: redo with the right target.
+        target = wanted;
+        primary = nested(g, &frame, &panels, target, config.rule, split_support, config)?;
+        evaluations += primary.evaluations;
+    }
+    let mut error = primary.error;
+    let cross_check = if config.cross_check {
+        let other = nested(g, &frame, &panels, target, config.rule.other(), split_support, config)?;
+        evaluations += other.evaluations;
+        error = error.max((other.value - primary.value).abs());
+        Some(other.value)
+    } else {
+        None
+    };
+    let allowed = (config.rel_tol * primary.value.abs()).max(config.abs_tol);
+    Ok(Integral {
+        value: primary.value,
+        error_estimate: error,
+        cross_check,
+        evaluations,
+        converged: error <= allowed && (config.cross_check || !primary.exhausted),
+        exhausted: primary.exhausted,
+    })
+}
+
+/// 3-point Gauss–Legendre nodes and weights on [−1, 1].
+const GAUSS3: [(f64, f64); 3] = [
+    (-0.774_596_669_241_483_4, 5.0 / 9.0),
+    (0.0, 8.0 / 9.0),
+    (0.774_596_669_241_483_4, 5.0 / 9.0),
+];
+
+/// A coarse estimate of ∫|g| over the φ panels `pb` at one α (3 Gauss points per panel).
+#[inline]
+fn inner_magnitude(eval: impl Fn(f64) -> f64, pb: &[f64; 3]) -> f64 {
+    let mut sum = 0.0;
+    for p in pb.windows(2) {
+        let (pc, ph) = (0.5 * (p[0] + p[1]), 0.5 * (p[1] - p[0]));
+        for (y, wy) in GAUSS3 {
+            sum += wy * ph * eval(pc + ph * y).abs();
+        }
+    }
+    sum
+}
+
+/// Probes per inner panel when looking for the edges of the support.
+const SUPPORT_PROBES: usize = 12;
+
+/// One outer panel: its region, its α range and a coarse estimate of ∫|g| over it.
+#[derive(Clone, Copy, Debug)]
+struct OuterPanel {
+    region: Region,
+    a0: f64,
+    a1: f64,
+    magnitude: f64,
+}
+
+/// The outer panels of the plan with coarse estimates of ∫|g| on each (3×3 Gauss points per
+/// panel pair), and the evaluations spent.
+fn coarse_panels<F: Fn(DVec3) -> f64 + ?Sized>(
+    g: &F,
+    frame: &LobeFrame,
+    plan: &[(Region, Vec<f64>)],
+) -> Result<(Vec<OuterPanel>, u64), NonFinite> {
+    let trap = Trap::new(g);
+    let mut panels = Vec::new();
+    for (region, breaks) in plan {
+        for w in breaks.windows(2) {
+            let (c, h) = (0.5 * (w[0] + w[1]), 0.5 * (w[1] - w[0]));
+            let mut sum = 0.0;
+            for (x, wx) in GAUSS3 {
+                let (sa, ca) = (c + h * x).sin_cos();
+                if let Some(pb) = frame.phi_breaks(*region, ca, sa) {
+                    let m = inner_magnitude(|phi| trap.eval(frame.direction(ca, sa, phi)), &pb);
+                    sum += wx * h * sa * m;
+                }
+            }
+            panels.push(OuterPanel { region: *region, a0: w[0], a1: w[1], magnitude: sum });
+        }
+    }
+    match trap.tripped() {
+        Some(bad) => Err(bad),
+        None => Ok((panels, trap.evaluations())),
+    }
+}
+
+/// The result of one nested pass.
+#[derive(Clone, Copy, Debug, Default)]
+struct Pass {
+    value: f64,
+    error: f64,
+    evaluations: u64,
+    exhausted: bool,
+}
+
+/// One pass with one rule over every outer panel (in parallel when configured).
+///
+/// Targets: the total `target` = rel_tol·∫|g| (or the absolute floor). Each outer panel gets
+/// half its own share, rel_tol·∫_panel|g|/2, but at least its share of an absolute floor;
+/// each inner integral gets rel_tol/20 times a coarse estimate of its own ∫|g|, with a floor
+/// of the same kind. Errors relative to each piece's own magnitude keep the targets reachable in
+/// floating point where the lobe is tall, and loose where it is negligible.
+fn nested<F: Fn(DVec3) -> f64 + Sync + ?Sized>(
+    g: &F,
+    frame: &LobeFrame,
+    panels: &[OuterPanel],
+    target: f64,
+    rule: Rule,
+    split_support: bool,
+    config: &IntegrationConfig,
+) -> Result<Pass, NonFinite> {
+    let total_alpha: f64 = panels.iter().map(|p| p.a1 - p.a0).sum();
+    if total_alpha <= 0.0 {
+        return Ok(Pass::default());
+    }
+    let rel = config.rel_tol;
+    // The inner integrals are ten times tighter than the outer targets: their errors vary from
+    // one α to the next, and the outer rule must not chase that noise.
+    let inner_floor = 0.05 * target / total_alpha;
+    let one = |p: &OuterPanel| -> Result<Pass, NonFinite> {
+        let trap = Trap::new(g);
+        let inner_exhausted = std::cell::Cell::new(false);
+        let outer = |alpha: f64| {
+            let (sa, ca) = inside(alpha, p.a0, p.a1).sin_cos();
+            let Some(pb) = frame.phi_breaks(p.region, ca, sa) else { return 0.0 };
+            let at = |phi: f64| trap.eval(frame.direction(ca, sa, phi));
+            let tol = (0.05 * rel * inner_magnitude(at, &pb)).max(inner_floor);
+            let inner = if split_support {
+                let arc = pb[2] - pb[0];
+                let mut sum = LineEstimate::default();
+                for w in pb.windows(2) {
+                    for (a, b) in support_panels(&at, w[0], w[1], SUPPORT_PROBES) {
+                        let r = integrate_line(&at, a, b, tol * (b - a) / arc, rule, config.max_depth);
+                        sum = sum.add(r);
+                    }
+                }
+                sum
+            } else {
+                integrate_panels(&at, &pb, tol, rule, config.max_depth)
+            };
+            if inner.exhausted {
+                inner_exhausted.set(true);
+            }
+            sa * inner.value
+        };
+        let tol = (0.5 * rel * p.magnitude).max(0.5 * target * (p.a1 - p.a0) / total_alpha);
+        // α = a0 + (a1 − a0)·s(t) with the smoothstep s(t) = t²(3 − 2t): where the horizon arc
+        // appears or vanishes at a panel end, F(α) behaves like √(α − a0), which s turns into
+        // a smooth function of t (s(t) − s(0) ∝ t², and s′ vanishes at both ends).
+        let len = p.a1 - p.a0;
+        let mapped = |t: f64| {
+            let (s, ds) = (t * t * (3.0 - 2.0 * t), 6.0 * t * (1.0 - t));
+            outer(p.a0 + len * s) * len * ds
+        };
+        let r = integrate_line(&mapped, 0.0, 1.0, tol, rule, config.max_depth);
+        if let Some(bad) = trap.tripped() {
+            return Err(bad);
+        }
+        Ok(Pass {
+            value: r.value,
+            error: r.error,
+            evaluations: trap.evaluations(),
+            exhausted: r.exhausted || inner_exhausted.get(),
+        })
+    };
+    let results: Vec<Result<Pass, NonFinite>> = if config.parallel {
+        panels.par_iter().map(one).collect()
+    } else {
+        panels.iter().map(one).collect()
+    };
+    let mut pass = Pass::default();
+    for r in results {
+        let r = r?;
+        pass.value += r.value;
+        pass.error += r.error;
+        pass.evaluations += r.evaluations;
+        pass.exhausted |= r.exhausted;
+    }
+    Ok(pass)
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,122 @@
+//! Finding the lobe of an integrand that gives no hint (tables, formulas, user types).
+//!
+//! A scan over a spherical Fibonacci point set locates the largest |g|; when it stands well
+//! above the mean, a pattern search on the sphere refines its position and bisection along
+//! four great circles measures the angle at which |g| falls to e^{-1/2} of the peak. The result
+//! is a [`LobeHint`] the panel splitter uses exactly like a model's own hint.
+
+use std::f64::consts::{PI, TAU};
+
+use brdf::LobeHint;
+use glam::DVec3;
+
+use super::Domain;
+use super::trap::Trap;
+use crate::directions::fibonacci;
+
+/// Number of scan directions over the whole sphere (half of them for a hemisphere).
+const SCAN_POINTS: usize = 2048;
+/// A peak is a lobe worth splitting around when max |g| exceeds this many times the mean.
+const PEAKEDNESS: f64 = 3.0;
+
+/// The lobe of `g`, or `None` when `g` is broad (no direction stands out) or zero.
+pub(crate) fn discover<F: Fn(DVec3) -> f64 + ?Sized>(
+    g: &Trap<'_, F>,
+    domain: Domain,
+) -> Option<LobeHint> {
+    let n = match domain {
+        Domain::Sphere => SCAN_POINTS,
+        Domain::UpperHemisphere => SCAN_POINTS / 2,
+    };
+    let upper = domain == Domain::UpperHemisphere;
+    let (mut best, mut best_v, mut sum) = (DVec3::Z, 0.0f64, 0.0);
+    for i in 0..n {
+        let w = fibonacci(i, n, upper);
+        let v = g.eval(w).abs();
+        sum += v;
+        if v > best_v {
+            best_v = v;
+            best = w;
+        }
+    }
+    if g.tripped().is_some() || best_v <= 0.0 || best_v < PEAKEDNESS * sum / n as f64 {
+        return None;
+    }
+    let spacing = (match domain {
+        Domain::Sphere => 4.0 * PI,
+        Domain::UpperHemisphere => TAU,
+    } / n as f64)
+        .sqrt();
+    let (axis, peak) = refine(g, best, best_v, spacing, upper);
+    let width = [0.0, 0.5, 1.0, 1.5]
+        .iter()
+        .map(|q| half_width(g, axis, peak, q * PI, upper))
+        .fold(f64::INFINITY, f64::min);
+    Some(LobeHint { axis, width: width.clamp(1e-7, std::f64::consts::FRAC_PI_2) })
+}
+
+/// `axis` rotated by `angle` towards the tangent direction at azimuth `psi`.
+fn tilt(axis: DVec3, psi: f64, angle: f64) -> DVec3 {
+    let f = brdf::geometry::Frame::from_axis(axis);
+    let (sp, cp) = psi.sin_cos();
+    let (sa, ca) = angle.sin_cos();
+    (ca * axis + sa * (cp * f.s + sp * f.t)).normalize()
+}
+
+/// Compass search for the maximum of |g| around `start`, steps halving from `step`.
+fn refine<F: Fn(DVec3) -> f64 + ?Sized>(
+    g: &Trap<'_, F>,
+    start: DVec3,
+    start_v: f64,
+    step: f64,
+    upper: bool,
+) -> (DVec3, f64) {
+    let (mut best, mut best_v, mut h) = (start, start_v, step);
+    while h > 1e-9 {
+        let mut moved = false;
+        for k in 0..8 {
+            let w = tilt(best, k as f64 * PI / 4.0, h);
+            if upper && w.z <= 0.0 {
+                continue;
+            }
+            let v = g.eval(w).abs();
+            if v > best_v {
+                best_v = v;
+                best = w;
+                moved = true;
+            }
+        }
+        if !moved {
+            h *= 0.5;
+        }
+    }
+    (best, best_v)
+}
+
+/// The angle from `axis` along azimuth `psi` at which |g| first falls below e^{-1/2}·peak.
+fn half_width<F: Fn(DVec3) -> f64 + ?Sized>(
+    g: &Trap<'_, F>,
+    axis: DVec3,
+    peak: f64,
+    psi: f64,
+    upper: bool,
+) -> f64 {
+    let level = peak * (-0.5f64).exp();
+    let below = |a: f64| {
+        let w = tilt(axis, psi, a);
+        (upper && w.z <= 0.0) || g.eval(w).abs() < level
+    };
+    let mut hi = 1e-7;
+    while hi < PI && !below(hi) {
+        hi *= 2.0;
+    }
+    if hi >= PI {
+        return PI;
+    }
+    let mut lo = 0.5 * hi;
+    for _ in 0..30 {
+        let m = 0.5 * (lo + hi);
+        if below(m) { hi = m } else { lo = m }
+    }
+    hi
+}

@@ -1,0 +1,160 @@
+//! Integration over directions in a lobe's own frame, with the panels split where the
+//! integrand has kinks.
+//!
+//! A direction is written `w(α, φ) = cos α a + sin α (cos φ s + sin φ t)` around the unit axis
+//! `a`, with `s` the direction of the normal's component orthogonal to `a`; then
+//! `dω = sin α dα dφ` and `w·z = cos α cos θa + sin α sin θa cos φ`, θa the axis' polar angle.
+//!
+//! At each α the upper hemisphere `w·z > 0` is the whole circle when `cos(α + θa) ≥ 0`, nothing
+//! when `cos(α − θa) ≤ 0`, and otherwise the arc `|φ| < φ*` with `cos φ* = −cot α cot θa`:
+//! for a lobe around R at angle θr from the normal, the horizon starts to clip it at
+//! α = π/2 − θr. The inner (φ) panels end exactly at ±φ*, the outer (α) panels break at the
+//! values of α where the arc appears or vanishes, at the lobe's own hemisphere boundary α = π/2
+//! and at geometric multiples of the lobe width around the peak. Each panel is then smooth.
+
+use std::f64::consts::{FRAC_PI_2, PI};
+
+use glam::DVec3;
+
+/// Which side of the horizon a pass integrates over.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Region {
+    /// `w·z > 0`.
+    Upper,
+    /// `w·z < 0`.
+    Lower,
+}
+
+/// The frame `(s, t, a)` around a lobe axis `a`.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct LobeFrame {
+    pub(crate) axis: DVec3,
+    s: DVec3,
+    t: DVec3,
+    cos_ta: f64,
+    sin_ta: f64,
+}
+
+/// The longest outer panel: longer ones are cut into equal parts.
+const MAX_ALPHA_PANEL: f64 = PI / 8.0;
+
+impl LobeFrame {
+    pub(crate) fn new(axis: DVec3) -> LobeFrame {
+        let a = axis.normalize();
+        let cos_ta = a.z.clamp(-1.0, 1.0);
+        let perp = DVec3::Z - cos_ta * a;
+        let len = perp.length();
+        let (s, sin_ta) = if len > 1e-14 {
+            (perp / len, len)
+        } else {
+            (brdf::geometry::Frame::from_axis(a).s, 0.0)
+        };
+        let t = a.cross(s);
+        LobeFrame { axis: a, s, t, cos_ta, sin_ta }
+    }
+
+    /// `w(α, φ)` from `cos α`, `sin α` and φ.
+    #[inline]
+    pub(crate) fn direction(&self, cos_a: f64, sin_a: f64, phi: f64) -> DVec3 {
+        let (sp, cp) = phi.sin_cos();
+        cos_a * self.axis + sin_a * (cp * self.s + sp * self.t)
+    }
+
+    /// The inner panels at this α: `[lo, mid, hi]` of the arc of the region, or `None` when
+    /// the region is empty there.
+    #[inline]
+    pub(crate) fn phi_breaks(&self, region: Region, cos_a: f64, sin_a: f64) -> Option<[f64; 3]> {
+        let c = cos_a * self.cos_ta;
+        let s = sin_a * self.sin_ta;
+        let (full, empty) = match region {
+            Region::Upper => (c - s >= 0.0, c + s <= 0.0),
+            Region::Lower => (c + s <= 0.0, c - s >= 0.0),
+        };
+        if full {
+            return Some([-PI, 0.0, PI]);
+        }
+        if empty {
+            return None;
+        }
+        let phi_star = (-c / s).clamp(-1.0, 1.0).acos();
+        match region {
+            Region::Upper => Some([-phi_star, 0.0, phi_star]),
+            Region::Lower => Some([phi_star, PI, 2.0 * PI - phi_star]),
+        }
+    }
+
+    /// The outer panels over α for a region: its range, the kinks where the horizon arc appears
+    /// or vanishes, and the peak panels of a lobe of the given width (when there is a lobe).
+    pub(crate) fn alpha_breaks(&self, region: Region, lobe_width: Option<f64>) -> Vec<f64> {
+        let ta = self.cos_ta.acos();
+        let (lo, hi) = match region {
+            Region::Upper => ((ta - FRAC_PI_2).max(0.0), (ta + FRAC_PI_2).min(PI)),
+            Region::Lower => ((FRAC_PI_2 - ta).max(0.0), (1.5 * PI - ta).min(PI)),
+        };
+        if hi <= lo {
+            return Vec::new();
+        }
+        let mut b = vec![lo, hi];
+        for k in [FRAC_PI_2 - ta, ta - FRAC_PI_2, FRAC_PI_2 + ta, 1.5 * PI - ta] {
+            b.push(k);
+        }
+        if let Some(w) = lobe_width {
+            b.push(FRAC_PI_2);
+            let mut x = w.max(1e-9);
+            while x < PI {
+                b.push(x);
+                x *= 2.0;
+            }
+        }
+        b.retain(|x| x.is_finite() && *x >= lo && *x <= hi);
+        b.sort_by(f64::total_cmp);
+        b.dedup_by(|x, y| (*x - *y).abs() <= 1e-15 * PI);
+        let mut out = Vec::with_capacity(b.len() * 2);
+        for w in b.windows(2) {
+            let parts = ((w[1] - w[0]) / MAX_ALPHA_PANEL).ceil().max(1.0) as usize;
+            for i in 0..parts {
+                out.push(w[0] + (w[1] - w[0]) * i as f64 / parts as f64);
+            }
+        }
+        out.push(*b.last().unwrap_or(&hi));
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use brdf::geometry::spherical_direction;
+
+    #[test]
+    fn frame_is_orthonormal_and_the_height_formula_holds() {
+        for axis in [DVec3::Z, -DVec3::Z, spherical_direction(1.2, 0.7), DVec3::X] {
+            let f = LobeFrame::new(axis);
+            for (a, b) in [(f.s, f.t), (f.t, f.axis), (f.axis, f.s)] {
+                assert!(a.dot(b).abs() < 1e-15);
+            }
+            for (alpha, phi) in [(0.3, 0.1), (1.4, -2.0), (2.9, 3.0)] {
+                let (sa, ca) = f64::sin_cos(alpha);
+                let w = f.direction(ca, sa, phi);
+                let z = ca * f.cos_ta + sa * f.sin_ta * phi.cos();
+                assert!((w.z - z).abs() < 1e-15 && (w.length() - 1.0).abs() < 1e-15);
+            }
+        }
+    }
+
+    #[test]
+    fn the_horizon_arc_ends_where_the_direction_crosses_the_horizon() {
+        let f = LobeFrame::new(spherical_direction(1.3, 0.4));
+        let alpha: f64 = 0.6; // > π/2 − 1.3: the horizon clips the circle
+        let (sa, ca) = alpha.sin_cos();
+        let [lo, _, hi] = f.phi_breaks(Region::Upper, ca, sa).unwrap();
+        assert!(f.direction(ca, sa, hi).z.abs() < 1e-14);
+        assert!(f.direction(ca, sa, lo).z.abs() < 1e-14);
+        assert!(f.direction(ca, sa, 0.0).z > 0.0);
+        let [l2, _, h2] = f.phi_breaks(Region::Lower, ca, sa).unwrap();
+        assert!((l2 - hi).abs() < 1e-15 && (h2 - (2.0 * PI + lo)).abs() < 1e-14);
+        let b = f.alpha_breaks(Region::Upper, Some(0.1));
+        assert!(b.iter().any(|x| (x - (FRAC_PI_2 - 1.3)).abs() < 1e-15), "{b:?}");
+        assert!(b.windows(2).all(|w| w[0] < w[1] && w[1] - w[0] <= MAX_ALPHA_PANEL + 1e-15));
+    }
+}

@@ -1,0 +1,5 @@
+//! Numerical verdicts on BRDFs.
+#![doc = "(crate docs are completed below)"]
+
+pub mod directions;
+pub mod integrate;
