@@ -31,10 +31,11 @@ fn phong_lobes_match_the_closed_form_up_to_n_1e4() {
                 if h.is_some() || n > 0.0 {
                     assert!(out.converged, "n={n} θr={theta_r}: {out:?}");
                 }
-                // The reported error estimate covers the true error (above the rounding of a
-                // sum of ~10⁵ terms, 1e-13 relative).
+                // The reported error estimate covers the true error, above the rounding floor:
+                // a sum of ~10⁵ terms (1e-13) and cⁿ, which multiplies the rounding of c by n.
+                let rounding = (1e-13f64).max(n * 1e-15) * exact;
                 assert!(
-                    (out.value - exact).abs() <= (10.0 * out.error_estimate).max(1e-13 * exact),
+                    (out.value - exact).abs() <= (10.0 * out.error_estimate).max(rounding),
                     "n={n}: error {:e} > estimate {:e}",
                     (out.value - exact).abs(),
                     out.error_estimate
