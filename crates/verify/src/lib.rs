@@ -1,5 +1,36 @@
 //! Numerical verdicts on BRDFs.
-#![doc = "(crate docs are completed below)"]
+//!
+//! `verify` takes any [`brdf::Brdf`] — analytic, tabulated, written as a formula or a type of
+//! your own — and says whether it is positive, reciprocal and energy conserving, whether its
+//! sampler follows its density and its weights equal `f·cos θi/pdf`, with the numbers and the
+//! worst-case directions behind each verdict. Everything is deterministic: integrals are
+//! computed by quadrature ([`integrate`]), random draws come from a seeded generator.
+//!
+//! - [`integrate`] — the integration engine over the sphere and the hemisphere;
+//! - [`albedo`] — directional albedo per channel and the search for its maximum;
+//! - [`checks`] — the seven checks and [`verify_model`];
+//! - [`chi2`] — the chi-square goodness-of-fit test of a sampler;
+//! - [`normalize`] — normalization constants of lobes;
+//! - [`properties`] — proptest strategies and a property-test suite for new models;
+//! - [`report`] — the verdicts as data (serde), the JSON contract of `brdfkit verify`.
+//!
+//! ```
+//! use verify::{verify_model, CheckConfig, CheckName};
+//! use brdf::{Phong, PhongNormalization, Rgb};
+//! // C = (n+3)/(2π) is one too many: the albedo at normal incidence is (n+3)/(n+2) > 1.
+//! let n = 10.0;
+//! let c = (n + 3.0) / (2.0 * std::f64::consts::PI);
+//! let m = Phong::new(n, Rgb::ONE, PhongNormalization::Constant(c)).unwrap();
+//! let r = verify_model(&m, &[CheckName::EnergyConservation], &CheckConfig::default());
+//! assert!(!r.passed);
+//! ```
 
+pub mod albedo;
+pub mod checks;
+pub mod chi2;
 pub mod directions;
 pub mod integrate;
+pub mod report;
+
+pub use checks::{CheckConfig, run_check, verify_model};
+pub use report::{CheckName, CheckReport, VerifyReport};

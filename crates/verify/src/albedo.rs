@@ -1,0 +1,231 @@
+//! The directional albedo ρ(wo) = ∫_{H²} f_r(wi, wo) cos θi dωi per channel, and the search for
+//! its maximum over outgoing directions.
+
+use std::f64::consts::FRAC_PI_2;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use brdf::Brdf;
+use brdf::geometry::spherical_direction;
+use glam::DVec3;
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::integrate::{Domain, IntegrationConfig, NonFinite, integrate};
+
+/// ρ(wo) for one outgoing direction.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Albedo {
+    /// θo in radians.
+    pub theta_o: f64,
+    /// φo in radians.
+    pub phi_o: f64,
+    /// ρ per channel.
+    pub channels: [f64; 3],
+    /// The largest error estimate over channels.
+    pub error_estimate: f64,
+    /// Integrand evaluations.
+    pub evaluations: u64,
+    /// True when every channel's integral converged.
+    pub converged: bool,
+}
+
+impl Albedo {
+    /// The largest channel.
+    pub fn max_channel(&self) -> f64 {
+        self.channels.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+    }
+}
+
+/// A non-finite integrand met while computing an albedo: the direction of incidence and the
+/// outgoing direction.
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+#[error("f_r·cos θi is {} at wi = {wi:?}, wo = {wo:?}", .value)]
+pub struct AlbedoNonFinite {
+    /// Incident direction.
+    pub wi: DVec3,
+    /// Outgoing direction.
+    pub wo: DVec3,
+    /// The value.
+    pub value: f64,
+}
+
+/// ρ(θo, φo) per channel.
+///
+/// Channel 0 is integrated first while every evaluation compares the other channels with it;
+/// a channel equal to an earlier one at every point the engine looked at has, the engine being
+/// deterministic, the same integral, and is not integrated again (grey models cost one
+/// integral, not three).
+///
+/// ```
+/// use brdf::{Phong, PhongNormalization, Rgb};
+/// let m = Phong::new(10.0, Rgb::ONE, PhongNormalization::Energy).unwrap();
+/// let a = verify::albedo::albedo(&m, 0.0, 0.0, &Default::default()).unwrap();
+/// assert!((a.channels[0] - 1.0).abs() < 1e-10); // (n+2)/(2π): ρ(0) = 1
+/// ```
+pub fn albedo(
+    model: &dyn Brdf,
+    theta_o: f64,
+    phi_o: f64,
+    config: &IntegrationConfig,
+) -> Result<Albedo, AlbedoNonFinite> {
+    let wo = spherical_direction(theta_o, phi_o);
+    let hint = model.lobe(wo);
+    let mut channels = [0.0; 3];
+    let mut done = [false; 3];
+    let (mut error, mut evaluations, mut converged) = (0.0f64, 0, true);
+    for c in 0..3 {
+        if done[c] {
+            continue;
+        }
+        let differs = [AtomicBool::new(false), AtomicBool::new(false), AtomicBool::new(false)];
+        let g = |wi: DVec3| {
+            let v = model.eval_cos(wi, wo);
+            if !v.is_finite() {
+                return f64::NAN;
+            }
+            for k in c + 1..3 {
+                if v[k] != v[c] && !differs[k].load(Ordering::Relaxed) {
+                    differs[k].store(true, Ordering::Relaxed);
+                }
+            }
+            v[c]
+        };
+        let r = integrate(&g, Domain::UpperHemisphere, hint, config).map_err(|e: NonFinite| {
+            AlbedoNonFinite { wi: e.direction, wo, value: e.value }
+        })?;
+        channels[c] = r.value;
+        done[c] = true;
+        error = error.max(r.error_estimate);
+        evaluations += r.evaluations;
+        converged &= r.converged;
+        for k in c + 1..3 {
+            if !done[k] && !differs[k].load(Ordering::Relaxed) {
+                channels[k] = r.value;
+                done[k] = true;
+            }
+        }
+    }
+    Ok(Albedo { theta_o, phi_o, channels, error_estimate: error, evaluations, converged })
+}
+
+/// The largest polar angle the albedo is computed at: ρ is defined for wo above the horizon.
+pub const MAX_THETA_O: f64 = FRAC_PI_2 * (1.0 - 1e-4);
+
+/// ρ on a grid of polar angles θo ∈ [0, MAX_THETA_O] at azimuth `phi_o`, in parallel.
+pub fn albedo_curve(
+    model: &dyn Brdf,
+    thetas: &[f64],
+    phi_o: f64,
+    config: &IntegrationConfig,
+) -> Result<Vec<Albedo>, AlbedoNonFinite> {
+    thetas.par_iter().map(|&t| albedo(model, t, phi_o, config)).collect()
+}
+
+/// The result of [`max_albedo`].
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct MaxAlbedo {
+    /// The largest albedo found (cross-checked), with its direction.
+    pub at: Albedo,
+    /// The coarse scan the search started from.
+    pub scan: Vec<Albedo>,
+    /// Albedos computed in total.
+    pub albedos_computed: usize,
+}
+
+/// Golden-section search for the maximum of `f` on [a, b], starting from the bracket; returns
+/// the best point evaluated (the ends included).
+fn golden_max<E>(
+    f: &mut impl FnMut(f64) -> Result<f64, E>,
+    a: f64,
+    b: f64,
+    tol: f64,
+) -> Result<(f64, f64), E> {
+    const INV_PHI: f64 = 0.618_033_988_749_894_8;
+    let (mut a, mut b) = (a, b);
+    let mut c = b - INV_PHI * (b - a);
+    let mut d = a + INV_PHI * (b - a);
+    let (mut fc, mut fd) = (f(c)?, f(d)?);
+    let (fa, fb) = (f(a)?, f(b)?);
+    let mut best = [(a, fa), (b, fb), (c, fc), (d, fd)]
+        .into_iter()
+        .max_by(|x, y| x.1.total_cmp(&y.1))
+        .unwrap_or((a, fa));
+    while b - a > tol {
+        if fc >= fd {
+            b = d;
+            d = c;
+            fd = fc;
+            c = b - INV_PHI * (b - a);
+            fc = f(c)?;
+            if fc > best.1 {
+                best = (c, fc);
+            }
+        } else {
+            a = c;
+            c = d;
+            fc = fd;
+            d = a + INV_PHI * (b - a);
+            fd = f(d)?;
+            if fd > best.1 {
+                best = (d, fd);
+            }
+        }
+    }
+    Ok(best)
+}
+
+/// The maximum over outgoing directions of the largest channel of ρ.
+///
+/// A scan over θo (19 angles from 0 to just below 90°; and over φo, 12 azimuths, when the model
+/// is anisotropic) finds the best grid point; golden-section searches in θo (alternating with
+/// φo for anisotropic models) over the neighbouring grid cells refine it to 1e-7 rad. The
+/// search runs without the engine's cross-check; the final maximum is recomputed with it.
+pub fn max_albedo(
+    model: &dyn Brdf,
+    config: &IntegrationConfig,
+) -> Result<MaxAlbedo, AlbedoNonFinite> {
+    let fast = config.without_cross_check();
+    let n_theta = 19;
+    let thetas: Vec<f64> =
+        (0..n_theta).map(|i| MAX_THETA_O * i as f64 / (n_theta - 1) as f64).collect();
+    let phis: Vec<f64> = if model.is_isotropic() {
+        vec![0.0]
+    } else {
+        (0..12).map(|j| std::f64::consts::TAU * j as f64 / 12.0).collect()
+    };
+    let grid: Vec<(f64, f64)> =
+        phis.iter().flat_map(|&p| thetas.iter().map(move |&t| (t, p))).collect();
+    let scan: Vec<Albedo> =
+        grid.par_iter().map(|&(t, p)| albedo(model, t, p, &fast)).collect::<Result<_, _>>()?;
+    let mut computed = scan.len();
+    let best = scan
+        .iter()
+        .max_by(|a, b| a.max_channel().total_cmp(&b.max_channel()))
+        .copied()
+        .expect("the scan grid is not empty");
+    let dt = thetas[1] - thetas[0];
+    let (mut t, mut p) = (best.theta_o, best.phi_o);
+    let rounds = if phis.len() > 1 { 3 } else { 1 };
+    let dp = std::f64::consts::TAU / 12.0;
+    for _ in 0..rounds {
+        let mut f = |x: f64| {
+            computed += 1;
+            albedo(model, x, p, &fast).map(|a| a.max_channel())
+        };
+        t = golden_max(&mut f, (t - dt).max(0.0), (t + dt).min(MAX_THETA_O), 1e-7)?.0;
+        if phis.len() > 1 {
+            let mut g = |y: f64| {
+                computed += 1;
+                albedo(model, t, y, &fast).map(|a| a.max_channel())
+            };
+            p = golden_max(&mut g, p - dp, p + dp, 1e-7)?.0.rem_euclid(std::f64::consts::TAU);
+        }
+    }
+    let mut at = albedo(model, t, p, config)?;
+    computed += 1;
+    if best.max_channel() > at.max_channel() {
+        at = albedo(model, best.theta_o, best.phi_o, config)?;
+        computed += 1;
+    }
+    Ok(MaxAlbedo { at, scan, albedos_computed: computed })
+}

@@ -1,0 +1,131 @@
+//! `pdf_normalization`: ∫_{S²} pdf(wi, wo) dωi = 1 − P(sample(wo, ·) returns None), and ≤ 1.
+//!
+//! The integral is computed by the engine over the whole sphere (a density below the horizon,
+//! where `sample` never goes, is a defect this check must see); P(None) is estimated by counting
+//! the failed draws of `failure_draws` random `u`. The two must agree within the binomial
+//! standard error: |z| ≤ z* with z* the two-sided normal quantile at the Šidák-corrected level.
+
+use brdf::Brdf;
+use glam::{DVec2, DVec3};
+use rand::{RngExt, SeedableRng};
+use rayon::prelude::*;
+use serde::Serialize;
+use statrs::distribution::{ContinuousCDF, Normal};
+
+use super::CheckConfig;
+use crate::integrate::{Domain, integrate};
+use crate::report::{CheckName, CheckReport, Direction, Figures, NonFiniteValue};
+
+/// One outgoing direction of `pdf_normalization`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PdfNormalizationPoint {
+    /// The outgoing direction.
+    pub wo: Direction,
+    /// ∫ pdf over the sphere.
+    pub pdf_integral: f64,
+    /// Its integration error estimate.
+    pub error_estimate: f64,
+    /// The fraction of draws that returned None.
+    pub failure_fraction: f64,
+    /// 1 − ∫ pdf: the failure probability the pdf implies.
+    pub implied_failure: f64,
+    /// (failure_fraction − implied_failure) / standard error.
+    pub z: f64,
+}
+
+/// The figures of `pdf_normalization`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PdfNormalizationFigures {
+    /// One entry per outgoing direction tested.
+    pub directions: Vec<PdfNormalizationPoint>,
+    /// The largest |z|.
+    pub max_abs_z: f64,
+    /// The critical |z| (two-sided, Šidák-corrected over the directions).
+    pub critical_z: f64,
+    /// The largest ∫ pdf; must not exceed 1 (+ its error and 1e-9).
+    pub max_pdf_integral: f64,
+    /// Draws per direction.
+    pub draws: usize,
+    /// The first non-finite pdf met, if any.
+    pub non_finite: Option<NonFiniteValue>,
+}
+
+/// Runs the check.
+pub fn check(model: &dyn Brdf, config: &CheckConfig) -> CheckReport {
+    let wos = config.outgoing_directions(model);
+    let k = wos.len() as f64;
+    let alpha1 = 1.0 - (1.0 - config.significance).powf(1.0 / k);
+    let critical =
+        Normal::standard().inverse_cdf(1.0 - 0.5 * alpha1);
+    let draws = config.failure_draws;
+    let mut points = Vec::new();
+    let mut non_finite = None;
+    for (i, &wo) in wos.iter().enumerate() {
+        let g = |wi: DVec3| model.pdf(wi, wo);
+        let r = match integrate(&g, Domain::Sphere, model.lobe(wo), &config.integration) {
+            Ok(r) => r,
+            Err(e) => {
+                non_finite = Some(NonFiniteValue::new("pdf", e.direction, wo, e.value));
+                break;
+            }
+        };
+        let failures: usize = (0..16u64)
+            .into_par_iter()
+            .map(|chunk| {
+                let mut rng = rand_pcg::Pcg64::seed_from_u64(
+                    config.seed ^ (i as u64 * 0x1000 + chunk).wrapping_mul(0x9E37_79B9_7F4A_7C15),
+                );
+                (0..draws / 16)
+                    .filter(|_| model.sample(wo, DVec2::new(rng.random(), rng.random())).is_none())
+                    .count()
+            })
+            .sum();
+        let n = (draws / 16 * 16) as f64;
+        let frac = failures as f64 / n;
+        let implied = 1.0 - r.value;
+        let p = implied.clamp(0.0, 1.0);
+        let se = (p * (1.0 - p)).max(1.0 / n).sqrt() / n.sqrt();
+        let z = (frac - implied) / (se + r.error_estimate);
+        points.push(PdfNormalizationPoint {
+            wo: wo.into(),
+            pdf_integral: r.value,
+            error_estimate: r.error_estimate,
+            failure_fraction: frac,
+            implied_failure: implied,
+            z,
+        });
+    }
+    let max_abs_z = points.iter().map(|p| p.z.abs()).fold(0.0, f64::max);
+    let max_int = points.iter().map(|p| p.pdf_integral).fold(f64::NEG_INFINITY, f64::max);
+    let over = points.iter().find(|p| p.pdf_integral > 1.0 + p.error_estimate + 1e-9);
+    let worst = points.iter().max_by(|a, b| a.z.abs().total_cmp(&b.z.abs()));
+    let passed = non_finite.is_none() && over.is_none() && max_abs_z <= critical;
+    let summary = if let Some(nf) = &non_finite {
+        format!("non-finite pdf: {nf}")
+    } else if let Some(p) = over {
+        format!("∫ pdf = {:.9} > 1 at wo {}", p.pdf_integral, p.wo)
+    } else if let Some(w) = worst.filter(|_| !passed) {
+        format!(
+            "∫ pdf = {:.9} but {:.6} of the draws failed (1 − ∫ pdf = {:.6}, z = {:.1}) at wo {}",
+            w.pdf_integral, w.failure_fraction, w.implied_failure, w.z, w.wo
+        )
+    } else {
+        format!(
+            "∫ pdf = 1 − P(fail) at {} directions (max |z| = {max_abs_z:.2} ≤ {critical:.2})",
+            points.len()
+        )
+    };
+    CheckReport {
+        name: CheckName::PdfNormalization,
+        passed,
+        summary,
+        figures: Figures::PdfNormalization(PdfNormalizationFigures {
+            directions: points,
+            max_abs_z,
+            critical_z: critical,
+            max_pdf_integral: max_int,
+            draws: draws / 16 * 16,
+            non_finite,
+        }),
+    }
+}

@@ -1,0 +1,78 @@
+//! `pdf_support`: pdf(wi, wo) > 0 wherever f_r(wi, wo)·cos θi > 0, and pdf ≥ 0 and finite
+//! everywhere.
+//!
+//! Where f·cos θi > 0 but the sampler can never go, importance sampling is biased: the
+//! estimator misses that part of the integral whatever the number of samples.
+
+use brdf::Brdf;
+use serde::Serialize;
+
+use super::CheckConfig;
+use super::scan::scan_pairs;
+use crate::report::{CheckName, CheckReport, Figures, NonFiniteValue, Pair};
+
+/// The figures of `pdf_support`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PdfSupportFigures {
+    /// Pairs where f·cos θi > 0 and pdf = 0.
+    pub zero_pdf_pairs: usize,
+    /// Pairs where pdf < 0.
+    pub negative_pdf_pairs: usize,
+    /// The violation with the largest f·cos θi (or the most negative pdf), if any.
+    pub worst: Option<Pair>,
+    /// f·cos θi (largest channel) there.
+    pub worst_f_cos: Option<f64>,
+    /// pdf there.
+    pub worst_pdf: Option<f64>,
+    /// Pairs evaluated.
+    pub pairs_evaluated: usize,
+    /// The first non-finite pdf met, if any.
+    pub non_finite: Option<NonFiniteValue>,
+}
+
+/// Runs the check.
+pub fn check(model: &dyn Brdf, config: &CheckConfig) -> CheckReport {
+    let (bad, evaluated) = scan_pairs(model, config.random_pairs, config.seed ^ 0x50e7, |wi, wo| {
+        let f_cos = model.eval_cos(wi, wo).max_channel();
+        let pdf = model.pdf(wi, wo);
+        let violation = !pdf.is_finite() || pdf < 0.0 || (f_cos > 0.0 && pdf == 0.0);
+        violation.then_some((wi, wo, f_cos, pdf))
+    });
+    let non_finite = bad
+        .iter()
+        .find(|b| !b.3.is_finite())
+        .map(|b| NonFiniteValue::new("pdf", b.0, b.1, b.3));
+    let zero = bad.iter().filter(|b| b.3 == 0.0).count();
+    let negative = bad.iter().filter(|b| b.3 < 0.0).count();
+    let worst = bad.iter().max_by(|a, b| {
+        let key = |x: &(glam::DVec3, glam::DVec3, f64, f64)| if x.3 < 0.0 { -x.3 } else { x.2 };
+        key(a).total_cmp(&key(b))
+    });
+    let passed = bad.is_empty();
+    let summary = match (&non_finite, worst) {
+        (Some(nf), _) => format!("non-finite pdf: {nf}"),
+        (None, Some(w)) if negative > 0 && w.3 < 0.0 => {
+            format!("pdf < 0 at {negative} pairs, e.g. pdf = {:.4e} at {}", w.3, Pair::new(w.0, w.1))
+        }
+        (None, Some(w)) => format!(
+            "pdf = 0 where f·cos θi > 0 at {zero} of {evaluated} pairs, e.g. f·cos θi = {:.4e} at {}",
+            w.2,
+            Pair::new(w.0, w.1)
+        ),
+        (None, None) => format!("pdf > 0 wherever f·cos θi > 0 ({evaluated} pairs)"),
+    };
+    CheckReport {
+        name: CheckName::PdfSupport,
+        passed,
+        summary,
+        figures: Figures::PdfSupport(PdfSupportFigures {
+            zero_pdf_pairs: zero,
+            negative_pdf_pairs: negative,
+            worst: worst.map(|w| Pair::new(w.0, w.1)),
+            worst_f_cos: worst.map(|w| w.2),
+            worst_pdf: worst.map(|w| w.3),
+            pairs_evaluated: evaluated,
+            non_finite,
+        }),
+    }
+}

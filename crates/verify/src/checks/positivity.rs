@@ -1,0 +1,104 @@
+//! `positivity`: f_r(wi, wo) ≥ 0 in every channel for every pair of directions.
+//!
+//! The minimum of f over a dense deterministic set of pairs (Fibonacci directions, near-pole
+//! and near-horizon directions, rings around the lobe) plus random pairs, refined by a local
+//! search around the worst pair. Any NaN or infinite value fails the check.
+
+use brdf::Brdf;
+use glam::DVec3;
+use serde::Serialize;
+
+use super::CheckConfig;
+use super::scan::{refine_pair, scan_pairs};
+use crate::report::{CheckName, CheckReport, Figures, NonFiniteValue, Pair};
+
+/// The figures of `positivity`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PositivityFigures {
+    /// The smallest value of any channel found.
+    pub min_value: f64,
+    /// Its channel (0 = red, 1 = green, 2 = blue).
+    pub min_channel: usize,
+    /// Where.
+    pub worst: Pair,
+    /// The largest |f| found (the scale of the tolerance).
+    pub max_abs_value: f64,
+    /// The check passes when `min_value ≥ −tolerance · max_abs_value`.
+    pub tolerance: f64,
+    /// Pairs evaluated in the scan (the local search comes on top).
+    pub pairs_evaluated: usize,
+    /// The first non-finite value met, if any.
+    pub non_finite: Option<NonFiniteValue>,
+}
+
+/// Runs the check.
+pub fn check(model: &dyn Brdf, config: &CheckConfig) -> CheckReport {
+    #[derive(Clone, Copy)]
+    struct Seen {
+        min: f64,
+        max_abs: f64,
+        wi: DVec3,
+        wo: DVec3,
+        nan: Option<f64>,
+    }
+    let (seen, evaluated) = scan_pairs(model, config.random_pairs, config.seed, |wi, wo| {
+        let f = model.eval(wi, wo);
+        let min = f.min_channel();
+        let nan = f.0.iter().copied().find(|v| !v.is_finite());
+        let max_abs = f.0.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        Some(Seen { min, max_abs, wi, wo, nan })
+    });
+    let name = CheckName::Positivity;
+    if let Some(bad) = seen.iter().find(|s| s.nan.is_some()) {
+        let nf = NonFiniteValue::new("eval", bad.wi, bad.wo, bad.nan.unwrap_or(f64::NAN));
+        return CheckReport {
+            name,
+            passed: false,
+            summary: format!("non-finite value: {nf}"),
+            figures: Figures::Positivity(PositivityFigures {
+                min_value: f64::NAN,
+                min_channel: 0,
+                worst: nf.at,
+                max_abs_value: f64::NAN,
+                tolerance: config.positivity_tolerance,
+                pairs_evaluated: evaluated,
+                non_finite: Some(nf),
+            }),
+        };
+    }
+    let max_abs = seen.iter().fold(0.0f64, |m, s| m.max(s.max_abs));
+    let worst = seen.iter().copied().min_by(|a, b| a.min.total_cmp(&b.min));
+    let (min, channel, wi, wo) = match worst {
+        Some(w) => {
+            // Refine around the worst pair: maximize −min_channel f.
+            let ((wi, wo), neg) = refine_pair((w.wi, w.wo), -w.min, 0.02, |a, b| {
+                -model.eval(a, b).min_channel()
+            });
+            let f = model.eval(wi, wo);
+            let channel = (0..3).min_by(|&i, &j| f[i].total_cmp(&f[j])).unwrap_or(0);
+            (-neg, channel, wi, wo)
+        }
+        None => (0.0, 0, DVec3::Z, DVec3::Z),
+    };
+    let passed = min.is_finite() && min >= -config.positivity_tolerance * max_abs;
+    let at = Pair::new(wi, wo);
+    let summary = if passed {
+        format!("min f = {min:.3e} over {evaluated} pairs (at {at})")
+    } else {
+        format!("f < 0: min f = {min:.6e} (channel {channel}) at {at}")
+    };
+    CheckReport {
+        name,
+        passed,
+        summary,
+        figures: Figures::Positivity(PositivityFigures {
+            min_value: min,
+            min_channel: channel,
+            worst: at,
+            max_abs_value: max_abs,
+            tolerance: config.positivity_tolerance,
+            pairs_evaluated: evaluated,
+            non_finite: None,
+        }),
+    }
+}

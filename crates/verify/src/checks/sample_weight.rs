@@ -1,0 +1,162 @@
+//! `sample_weight`: every draw of `sample(wo, u)` is consistent with `eval` and `pdf`:
+//! `weight = f_r(wi, wo)·cos θi / pdf`, `pdf(wi, wo) = sample.pdf`, `wi` a unit vector of the
+//! upper hemisphere, pdf > 0 and finite (Mitsuba users asked for this check: its chi-square
+//! test never looks at `eval`).
+
+use brdf::Brdf;
+use glam::{DVec2, DVec3};
+use rand::{RngExt, SeedableRng};
+use rayon::prelude::*;
+use serde::Serialize;
+
+use super::{CheckConfig, relative_difference};
+use crate::report::{CheckName, CheckReport, Direction, Figures, NonFiniteValue};
+
+/// The worst draw of `sample_weight`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct WorstDraw {
+    /// The outgoing direction.
+    pub wo: Direction,
+    /// The uniform numbers.
+    pub u: [f64; 2],
+    /// The drawn direction.
+    pub wi: Direction,
+    /// What is wrong with it.
+    pub problem: String,
+}
+
+/// The figures of `sample_weight`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SampleWeightFigures {
+    /// Largest |weight − f·cos θi/pdf| / max(·) over draws and channels.
+    pub max_weight_relative_error: f64,
+    /// Largest |sample.pdf − pdf(wi, wo)| / max(·).
+    pub max_pdf_relative_error: f64,
+    /// Draws that returned a direction that is not a unit vector of the upper hemisphere, or a
+    /// density that is not positive and finite.
+    pub invalid_draws: usize,
+    /// The check passes when both errors are ≤ tolerance and no draw is invalid.
+    pub tolerance: f64,
+    /// Draws made (over all outgoing directions).
+    pub draws: usize,
+    /// Draws that returned `None`.
+    pub failed_draws: usize,
+    /// The worst draw, if any was inconsistent.
+    pub worst: Option<WorstDraw>,
+    /// The first non-finite value met, if any.
+    pub non_finite: Option<NonFiniteValue>,
+}
+
+struct Draw {
+    wo: DVec3,
+    u: DVec2,
+    wi: DVec3,
+    weight_err: f64,
+    pdf_err: f64,
+    invalid: Option<String>,
+    non_finite: Option<NonFiniteValue>,
+}
+
+fn examine(model: &dyn Brdf, wo: DVec3, u: DVec2) -> Option<Draw> {
+    let s = model.sample(wo, u)?;
+    let mut d = Draw { wo, u, wi: s.wi, weight_err: 0.0, pdf_err: 0.0, invalid: None, non_finite: None };
+    if !s.wi.is_finite() || !s.pdf.is_finite() || !s.weight.is_finite() {
+        let v = if !s.pdf.is_finite() { s.pdf } else { f64::NAN };
+        d.non_finite = Some(NonFiniteValue::new("sample", s.wi, wo, v));
+        d.invalid = Some("non-finite direction, pdf or weight".into());
+        return Some(d);
+    }
+    if (s.wi.length() - 1.0).abs() > 1e-9 {
+        d.invalid = Some(format!("|wi| = {}", s.wi.length()));
+    } else if s.wi.z <= 0.0 {
+        d.invalid = Some(format!("wi below the horizon (z = {:e})", s.wi.z));
+    } else if s.pdf <= 0.0 {
+        d.invalid = Some(format!("sample.pdf = {:e}", s.pdf));
+    }
+    let pdf = model.pdf(s.wi, wo);
+    let f_cos = model.eval_cos(s.wi, wo);
+    if !pdf.is_finite() || !f_cos.is_finite() {
+        d.non_finite = Some(NonFiniteValue::new(if pdf.is_finite() { "eval" } else { "pdf" }, s.wi, wo, if pdf.is_finite() { f64::NAN } else { pdf }));
+        d.invalid = Some("non-finite eval or pdf at the drawn direction".into());
+        return Some(d);
+    }
+    d.pdf_err = relative_difference(s.pdf, pdf, f64::MIN_POSITIVE);
+    for c in 0..3 {
+        let expected = f_cos[c] / s.pdf;
+        let floor = 1e-300f64.max(1e-15 * s.weight.max_channel().abs());
+        d.weight_err = d.weight_err.max(relative_difference(s.weight[c], expected, floor));
+    }
+    Some(d)
+}
+
+/// Runs the check.
+pub fn check(model: &dyn Brdf, config: &CheckConfig) -> CheckReport {
+    let mut wos = crate::directions::hemisphere_set(24);
+    wos.extend(crate::directions::edge_set());
+    wos.extend(config.outgoing_directions(model));
+    let n = config.weight_draws;
+    let edges = [0.0, 1e-12, 0.5, 1.0 - 1e-12, brdf::warp::ONE_MINUS_EPSILON];
+    let results: Vec<(Vec<Draw>, usize)> = wos
+        .par_iter()
+        .enumerate()
+        .map(|(k, &wo)| {
+            let mut rng = rand_pcg::Pcg64::seed_from_u64(config.seed.wrapping_add(k as u64 * 0x9E37_79B9));
+            let mut us: Vec<DVec2> =
+                edges.iter().flat_map(|&a| edges.iter().map(move |&b| DVec2::new(a, b))).collect();
+            us.extend((0..n).map(|_| DVec2::new(rng.random(), rng.random())));
+            let total = us.len();
+            let draws: Vec<Draw> = us.into_iter().filter_map(|u| examine(model, wo, u)).collect();
+            let failed = total - draws.len();
+            (draws, failed)
+        })
+        .collect();
+    let draws_made = results.iter().map(|r| r.0.len() + r.1).sum::<usize>();
+    let failed = results.iter().map(|r| r.1).sum::<usize>();
+    let all: Vec<&Draw> = results.iter().flat_map(|r| r.0.iter()).collect();
+    let tol = config.weight_tolerance;
+    let max_w = all.iter().map(|d| d.weight_err).fold(0.0, f64::max);
+    let max_p = all.iter().map(|d| d.pdf_err).fold(0.0, f64::max);
+    let invalid = all.iter().filter(|d| d.invalid.is_some()).count();
+    let non_finite = all.iter().find_map(|d| d.non_finite.clone());
+    let worst = all
+        .iter()
+        .max_by(|a, b| {
+            let key = |d: &Draw| if d.invalid.is_some() { f64::INFINITY } else { d.weight_err.max(d.pdf_err) };
+            key(a).total_cmp(&key(b))
+        })
+        .filter(|d| d.invalid.is_some() || d.weight_err > tol || d.pdf_err > tol)
+        .map(|d| WorstDraw {
+            wo: d.wo.into(),
+            u: [d.u.x, d.u.y],
+            wi: d.wi.into(),
+            problem: d.invalid.clone().unwrap_or_else(|| {
+                if d.weight_err >= d.pdf_err {
+                    format!("weight differs from f·cos θi/pdf by {:.3e} (relative)", d.weight_err)
+                } else {
+                    format!("sample.pdf differs from pdf(wi, wo) by {:.3e} (relative)", d.pdf_err)
+                }
+            }),
+        });
+    let passed = worst.is_none() && non_finite.is_none();
+    let summary = match &worst {
+        None => format!(
+            "{draws_made} draws: weight error ≤ {max_w:.2e}, pdf error ≤ {max_p:.2e} ({failed} failed draws)"
+        ),
+        Some(w) => format!("{}: wo {}, u = ({:.6}, {:.6}) → wi {}", w.problem, w.wo, w.u[0], w.u[1], w.wi),
+    };
+    CheckReport {
+        name: CheckName::SampleWeight,
+        passed,
+        summary,
+        figures: Figures::SampleWeight(SampleWeightFigures {
+            max_weight_relative_error: max_w,
+            max_pdf_relative_error: max_p,
+            invalid_draws: invalid,
+            tolerance: tol,
+            draws: draws_made,
+            failed_draws: failed,
+            worst,
+            non_finite,
+        }),
+    }
+}

@@ -1,0 +1,243 @@
+//! Models written wrong on purpose, one defect each, for the checks to catch.
+
+#![allow(dead_code)]
+
+use std::f64::consts::{FRAC_1_PI, PI};
+
+use brdf::geometry::reflect_about_normal;
+use brdf::warp::{PhongLobe, cosine_hemisphere_pdf, sample_cosine_hemisphere};
+use brdf::{Brdf, BrdfSample, LobeHint, Phong, PhongNormalization, Rgb};
+use glam::{DVec2, DVec3};
+
+/// The course notes' cosine-folded Lambertian, taken literally as an f_r: f = cos θi/π.
+pub struct CosineFolded;
+
+impl Brdf for CosineFolded {
+    fn name(&self) -> String {
+        "notes' f = cos θi/π".into()
+    }
+    fn eval(&self, wi: DVec3, wo: DVec3) -> Rgb {
+        if wi.z > 0.0 && wo.z > 0.0 { Rgb::splat(wi.z * FRAC_1_PI) } else { Rgb::ZERO }
+    }
+    fn sample(&self, wo: DVec3, u: DVec2) -> Option<BrdfSample> {
+        (wo.z > 0.0).then_some(())?;
+        let wi = sample_cosine_hemisphere(u);
+        BrdfSample::from_eval(wi, self.pdf(wi, wo), self.eval_cos(wi, wo))
+    }
+    fn pdf(&self, wi: DVec3, wo: DVec3) -> f64 {
+        if wi.z > 0.0 && wo.z > 0.0 { cosine_hemisphere_pdf(wi) } else { 0.0 }
+    }
+    fn is_isotropic(&self) -> bool {
+        true
+    }
+}
+
+/// A Lambertian base minus a Phong lobe that is too strong: negative around the mirror
+/// direction.
+pub struct NegativeLobe;
+
+impl Brdf for NegativeLobe {
+    fn name(&self) -> String {
+        "1/π − 0.5 cos²⁰".into()
+    }
+    fn eval(&self, wi: DVec3, wo: DVec3) -> Rgb {
+        if wi.z <= 0.0 || wo.z <= 0.0 {
+            return Rgb::ZERO;
+        }
+        let c = reflect_about_normal(wo).dot(wi).max(0.0);
+        Rgb::splat(FRAC_1_PI - 0.5 * c.powi(20))
+    }
+    fn sample(&self, wo: DVec3, u: DVec2) -> Option<BrdfSample> {
+        (wo.z > 0.0).then_some(())?;
+        let wi = sample_cosine_hemisphere(u);
+        BrdfSample::from_eval(wi, self.pdf(wi, wo), self.eval_cos(wi, wo))
+    }
+    fn pdf(&self, wi: DVec3, wo: DVec3) -> f64 {
+        if wi.z > 0.0 && wo.z > 0.0 { cosine_hemisphere_pdf(wi) } else { 0.0 }
+    }
+    fn is_isotropic(&self) -> bool {
+        true
+    }
+}
+
+/// A Lambertian that returns NaN in a small cone of incident directions.
+pub struct NanCone {
+    pub axis: DVec3,
+}
+
+impl Brdf for NanCone {
+    fn name(&self) -> String {
+        "Lambertian with a NaN cone".into()
+    }
+    fn eval(&self, wi: DVec3, wo: DVec3) -> Rgb {
+        if wi.z <= 0.0 || wo.z <= 0.0 {
+            Rgb::ZERO
+        } else if wi.dot(self.axis) > 0.999 {
+            Rgb::new(FRAC_1_PI, f64::NAN, FRAC_1_PI)
+        } else {
+            Rgb::splat(FRAC_1_PI)
+        }
+    }
+    fn sample(&self, wo: DVec3, u: DVec2) -> Option<BrdfSample> {
+        (wo.z > 0.0).then_some(())?;
+        let wi = sample_cosine_hemisphere(u);
+        Some(BrdfSample { wi, pdf: cosine_hemisphere_pdf(wi), weight: self.eval(wi, wo) * PI })
+    }
+    fn pdf(&self, wi: DVec3, wo: DVec3) -> f64 {
+        if wi.z > 0.0 && wo.z > 0.0 { cosine_hemisphere_pdf(wi) } else { 0.0 }
+    }
+    fn is_isotropic(&self) -> bool {
+        true
+    }
+}
+
+/// Phong whose `pdf` is the true density times `scale` (sampling and weights untouched, so
+/// `sample.pdf` and `pdf()` disagree too).
+pub struct ScaledPdf {
+    pub inner: Phong,
+    pub scale: f64,
+}
+
+impl Brdf for ScaledPdf {
+    fn name(&self) -> String {
+        format!("{} with pdf × {}", self.inner.name(), self.scale)
+    }
+    fn eval(&self, wi: DVec3, wo: DVec3) -> Rgb {
+        self.inner.eval(wi, wo)
+    }
+    fn sample(&self, wo: DVec3, u: DVec2) -> Option<BrdfSample> {
+        self.inner.sample(wo, u)
+    }
+    fn pdf(&self, wi: DVec3, wo: DVec3) -> f64 {
+        self.scale * self.inner.pdf(wi, wo)
+    }
+    fn lobe(&self, wo: DVec3) -> Option<LobeHint> {
+        self.inner.lobe(wo)
+    }
+    fn is_isotropic(&self) -> bool {
+        true
+    }
+}
+
+/// A Lambertian whose sampler draws cos θ/π but whose pdf claims the normalized cos^1.04 θ
+/// lobe: off by ≈ 2 % (more near the pole, less near the horizon), integrating to 1, with
+/// weights consistent with the claimed pdf. Only the chi-square test can see it.
+pub struct PdfShapeOff;
+
+const SHAPE_N: f64 = 1.04;
+
+impl Brdf for PdfShapeOff {
+    fn name(&self) -> String {
+        "Lambertian sampled by cos θ, pdf claims cos^1.04 θ".into()
+    }
+    fn eval(&self, wi: DVec3, wo: DVec3) -> Rgb {
+        if wi.z > 0.0 && wo.z > 0.0 { Rgb::splat(FRAC_1_PI) } else { Rgb::ZERO }
+    }
+    fn sample(&self, wo: DVec3, u: DVec2) -> Option<BrdfSample> {
+        (wo.z > 0.0).then_some(())?;
+        let wi = sample_cosine_hemisphere(u);
+        BrdfSample::from_eval(wi, self.pdf(wi, wo), self.eval_cos(wi, wo))
+    }
+    fn pdf(&self, wi: DVec3, wo: DVec3) -> f64 {
+        if wi.z > 0.0 && wo.z > 0.0 { brdf::warp::phong_lobe_pdf(SHAPE_N, wi.z) } else { 0.0 }
+    }
+    fn lobe(&self, _wo: DVec3) -> Option<LobeHint> {
+        Some(LobeHint::cosine_power(DVec3::Z, SHAPE_N))
+    }
+    fn is_isotropic(&self) -> bool {
+        true
+    }
+}
+
+/// Phong n whose sampler draws the lobe of exponent 1.5 n while pdf and weights are those of
+/// n: weights consistent with pdf, sampler not.
+pub struct SamplerMismatch {
+    pub inner: Phong,
+}
+
+impl Brdf for SamplerMismatch {
+    fn name(&self) -> String {
+        format!("{} sampled with exponent × 1.5", self.inner.name())
+    }
+    fn eval(&self, wi: DVec3, wo: DVec3) -> Rgb {
+        self.inner.eval(wi, wo)
+    }
+    fn sample(&self, wo: DVec3, u: DVec2) -> Option<BrdfSample> {
+        (wo.z > 0.0).then_some(())?;
+        let wi = PhongLobe::new(1.5 * self.inner.exponent()).sample(reflect_about_normal(wo), u);
+        (wi.z > 0.0).then_some(())?;
+        BrdfSample::from_eval(wi, self.pdf(wi, wo), self.eval_cos(wi, wo))
+    }
+    fn pdf(&self, wi: DVec3, wo: DVec3) -> f64 {
+        self.inner.pdf(wi, wo)
+    }
+    fn lobe(&self, wo: DVec3) -> Option<LobeHint> {
+        self.inner.lobe(wo)
+    }
+    fn is_isotropic(&self) -> bool {
+        true
+    }
+}
+
+/// Phong whose sample weight forgets the cosine (weight = f/pdf).
+pub struct WeightWithoutCosine {
+    pub inner: Phong,
+}
+
+impl Brdf for WeightWithoutCosine {
+    fn name(&self) -> String {
+        format!("{} with weight f/pdf", self.inner.name())
+    }
+    fn eval(&self, wi: DVec3, wo: DVec3) -> Rgb {
+        self.inner.eval(wi, wo)
+    }
+    fn sample(&self, wo: DVec3, u: DVec2) -> Option<BrdfSample> {
+        let s = self.inner.sample(wo, u)?;
+        Some(BrdfSample { weight: self.inner.eval(s.wi, wo) / s.pdf, ..s })
+    }
+    fn pdf(&self, wi: DVec3, wo: DVec3) -> f64 {
+        self.inner.pdf(wi, wo)
+    }
+    fn lobe(&self, wo: DVec3) -> Option<LobeHint> {
+        self.inner.lobe(wo)
+    }
+    fn is_isotropic(&self) -> bool {
+        true
+    }
+}
+
+/// A diffuse + Phong model sampled (and given a pdf) by the Phong lobe only: the diffuse part
+/// outside the lobe has f > 0 and pdf = 0.
+pub struct LobeOnlySampling {
+    pub lobe: Phong,
+}
+
+impl Brdf for LobeOnlySampling {
+    fn name(&self) -> String {
+        "0.3/π + Phong, sampled by the lobe only".into()
+    }
+    fn eval(&self, wi: DVec3, wo: DVec3) -> Rgb {
+        if wi.z <= 0.0 || wo.z <= 0.0 {
+            return Rgb::ZERO;
+        }
+        Rgb::splat(0.3 * FRAC_1_PI) + self.lobe.eval(wi, wo) * 0.5
+    }
+    fn sample(&self, wo: DVec3, u: DVec2) -> Option<BrdfSample> {
+        let s = self.lobe.sample(wo, u)?;
+        BrdfSample::from_eval(s.wi, s.pdf, self.eval_cos(s.wi, wo))
+    }
+    fn pdf(&self, wi: DVec3, wo: DVec3) -> f64 {
+        self.lobe.pdf(wi, wo)
+    }
+    fn lobe(&self, wo: DVec3) -> Option<LobeHint> {
+        self.lobe.lobe(wo)
+    }
+    fn is_isotropic(&self) -> bool {
+        true
+    }
+}
+
+/// Phong with an explicit constant.
+pub fn phong(n: f64, norm: PhongNormalization) -> Phong {
+    Phong::new(n, Rgb::ONE, norm).unwrap()
+}

@@ -1,0 +1,181 @@
+//! Every check shown failing on a model with the defect it looks for, and passing on the
+//! correct models; the figures compared with closed forms.
+
+mod broken_models;
+
+use std::f64::consts::PI;
+
+use brdf::{Brdf, Lambertian, ModifiedPhong, PhongNormalization, Rgb};
+use broken_models::*;
+use glam::DVec3;
+use verify::report::Figures;
+use verify::{CheckConfig, CheckName, CheckReport, run_check};
+
+fn config() -> CheckConfig {
+    CheckConfig::default()
+}
+
+fn run(model: &dyn Brdf, name: CheckName) -> CheckReport {
+    run_check(model, name, &config())
+}
+
+fn assert_fails(model: &dyn Brdf, name: CheckName) -> CheckReport {
+    let r = run(model, name);
+    assert!(!r.passed, "{} should fail {}: {}", model.name(), name.as_str(), r.summary);
+    r
+}
+
+fn assert_passes(model: &dyn Brdf, name: CheckName) -> CheckReport {
+    let r = run(model, name);
+    assert!(r.passed, "{} should pass {}: {}", model.name(), name.as_str(), r.summary);
+    r
+}
+
+fn correct_models() -> Vec<Box<dyn Brdf>> {
+    vec![
+        Box::new(Lambertian::new(Rgb::new(0.9, 0.5, 0.2)).unwrap()),
+        Box::new(phong(1.0, PhongNormalization::Lobe)),
+        Box::new(phong(10.0, PhongNormalization::Energy)),
+        Box::new(phong(100.0, PhongNormalization::Lobe)),
+        Box::new(
+            ModifiedPhong::new(Rgb::splat(0.4), Rgb::new(0.5, 0.5, 0.3), 30.0, PhongNormalization::Energy)
+                .unwrap(),
+        ),
+    ]
+}
+
+#[test]
+fn positivity_fails_on_a_negative_lobe_and_passes_on_correct_models() {
+    let r = assert_fails(&NegativeLobe, CheckName::Positivity);
+    let Figures::Positivity(f) = &r.figures else { panic!() };
+    // The minimum is at the mirror direction: 1/π − 0.5, found by the local search.
+    assert!((f.min_value - (1.0 / PI - 0.5)).abs() < 1e-9, "{}", r.summary);
+    let (wi, wo) = (DVec3::from_array(f.worst.wi.vector), DVec3::from_array(f.worst.wo.vector));
+    assert!((wi - brdf::geometry::reflect_about_normal(wo)).length() < 1e-4);
+    for m in correct_models() {
+        assert_passes(m.as_ref(), CheckName::Positivity);
+    }
+}
+
+#[test]
+fn the_notes_cosine_folded_lambertian_is_not_reciprocal() {
+    let r = assert_fails(&CosineFolded, CheckName::Reciprocity);
+    let Figures::Reciprocity(f) = &r.figures else { panic!() };
+    // f(a,b) − f(b,a) = (a.z − b.z)/π: the largest relative difference is 1 (one of them at the
+    // horizon).
+    assert!(f.max_relative_difference > 0.99, "{}", r.summary);
+    for m in correct_models() {
+        assert_passes(m.as_ref(), CheckName::Reciprocity);
+    }
+    // The same albedo, done right (f = 1/π), is reciprocal.
+    assert_passes(&Lambertian::new(Rgb::ONE).unwrap(), CheckName::Reciprocity);
+}
+
+#[test]
+fn phong_with_n_plus_3_gains_energy_at_normal_incidence() {
+    for n in [1.0, 10.0, 100.0] {
+        let c = (n + 3.0) / (2.0 * PI);
+        let r = assert_fails(&phong(n, PhongNormalization::Constant(c)), CheckName::EnergyConservation);
+        let Figures::Energy(f) = &r.figures else { panic!() };
+        // Closed form: ρ(0) = C·2π/(n+2) = (n+3)/(n+2), the maximum, at θo = 0.
+        let expected = (n + 3.0) / (n + 2.0);
+        assert!((f.max_albedo - expected).abs() < 1e-9, "n={n}: {}", r.summary);
+        assert!(f.argmax_theta_o_deg < 1e-3, "n={n}: {}", r.summary);
+    }
+}
+
+#[test]
+fn phong_with_n_plus_1_and_n_plus_2_conserves_energy() {
+    for n in [1.0, 10.0, 100.0, 1000.0] {
+        let r = assert_passes(&phong(n, PhongNormalization::Lobe), CheckName::EnergyConservation);
+        let Figures::Energy(f) = &r.figures else { panic!() };
+        assert!((f.max_albedo - (n + 1.0) / (n + 2.0)).abs() < 1e-9, "n={n}: {}", r.summary);
+        let r = assert_passes(&phong(n, PhongNormalization::Energy), CheckName::EnergyConservation);
+        let Figures::Energy(f) = &r.figures else { panic!() };
+        assert!((f.max_albedo - 1.0).abs() < 1e-9, "n={n}: {}", r.summary);
+        assert!(f.argmax_theta_o_deg < 1e-3);
+    }
+}
+
+#[test]
+fn energy_conservation_fails_on_an_over_unit_albedo_per_channel() {
+    let m = Lambertian::new(Rgb::new(0.5, 1.05, 0.5)).unwrap();
+    let r = assert_fails(&m, CheckName::EnergyConservation);
+    let Figures::Energy(f) = &r.figures else { panic!() };
+    assert!((f.max_albedo - 1.05).abs() < 1e-10, "{}", r.summary);
+    assert!((f.albedo_at_max[0] - 0.5).abs() < 1e-10);
+    for m in correct_models() {
+        assert_passes(m.as_ref(), CheckName::EnergyConservation);
+    }
+}
+
+#[test]
+fn nan_values_fail_every_pointwise_check_and_the_energy_check() {
+    let m = NanCone { axis: brdf::geometry::spherical_direction(0.7, 0.2) };
+    for name in [CheckName::Positivity, CheckName::Reciprocity, CheckName::EnergyConservation] {
+        let r = assert_fails(&m, name);
+        assert!(r.summary.contains("NaN"), "{}: {}", name.as_str(), r.summary);
+    }
+    let r = assert_fails(&m, CheckName::SampleWeight);
+    assert!(r.summary.contains("non-finite"), "{}", r.summary);
+}
+
+#[test]
+fn pdf_normalization_fails_on_a_scaled_pdf_and_passes_on_correct_models() {
+    let m = ScaledPdf { inner: phong(10.0, PhongNormalization::Lobe), scale: 1.02 };
+    let r = assert_fails(&m, CheckName::PdfNormalization);
+    let Figures::PdfNormalization(f) = &r.figures else { panic!() };
+    assert!((f.max_pdf_integral - 1.02).abs() < 1e-6, "{}", r.summary);
+    for m in correct_models() {
+        let r = assert_passes(m.as_ref(), CheckName::PdfNormalization);
+        let Figures::PdfNormalization(f) = &r.figures else { panic!() };
+        // Phong at θo = 85°: a large share of the lobe falls below the horizon, and the count
+        // of failed draws agrees with 1 − ∫ pdf.
+        assert!(f.directions.iter().all(|d| d.pdf_integral <= 1.0 + 1e-9));
+    }
+    let r = assert_passes(&phong(1.0, PhongNormalization::Lobe), CheckName::PdfNormalization);
+    let Figures::PdfNormalization(f) = &r.figures else { panic!() };
+    let grazing = f.directions.last().unwrap();
+    assert!(grazing.implied_failure > 0.3, "{grazing:?}");
+}
+
+#[test]
+fn sampling_fails_on_a_two_percent_pdf_and_a_mismatched_sampler() {
+    let r = assert_fails(&PdfShapeOff, CheckName::Sampling);
+    assert!(r.summary.contains("p ="), "{}", r.summary);
+    let r = assert_fails(&ScaledPdf { inner: phong(10.0, PhongNormalization::Lobe), scale: 1.02 }, CheckName::Sampling);
+    assert!(r.summary.contains("integrates to"), "{}", r.summary);
+    assert_fails(&SamplerMismatch { inner: phong(20.0, PhongNormalization::Lobe) }, CheckName::Sampling);
+    // The shape error is invisible to the other sampling checks: only χ² sees it.
+    assert_passes(&PdfShapeOff, CheckName::SampleWeight);
+    assert_passes(&PdfShapeOff, CheckName::PdfNormalization);
+    assert_passes(&SamplerMismatch { inner: phong(20.0, PhongNormalization::Lobe) }, CheckName::SampleWeight);
+}
+
+#[test]
+fn sampling_passes_on_correct_models() {
+    for m in correct_models() {
+        assert_passes(m.as_ref(), CheckName::Sampling);
+    }
+}
+
+#[test]
+fn sample_weight_fails_on_a_weight_without_cosine_and_a_pdf_mismatch() {
+    let r = assert_fails(&WeightWithoutCosine { inner: phong(10.0, PhongNormalization::Lobe) }, CheckName::SampleWeight);
+    assert!(r.summary.contains("weight"), "{}", r.summary);
+    let r = assert_fails(&ScaledPdf { inner: phong(10.0, PhongNormalization::Lobe), scale: 1.02 }, CheckName::SampleWeight);
+    assert!(r.summary.contains("pdf"), "{}", r.summary);
+    for m in correct_models() {
+        assert_passes(m.as_ref(), CheckName::SampleWeight);
+    }
+}
+
+#[test]
+fn pdf_support_fails_where_the_sampler_cannot_go() {
+    let r = assert_fails(&LobeOnlySampling { lobe: phong(10.0, PhongNormalization::Lobe) }, CheckName::PdfSupport);
+    let Figures::PdfSupport(f) = &r.figures else { panic!() };
+    assert!(f.zero_pdf_pairs > 0 && f.worst_pdf == Some(0.0), "{}", r.summary);
+    for m in correct_models() {
+        assert_passes(m.as_ref(), CheckName::PdfSupport);
+    }
+}
