@@ -174,58 +174,96 @@ fn golden_max<E>(
     Ok(best)
 }
 
-/// The maximum over outgoing directions of the largest channel of ρ.
+/// The maximum of `key(f(θo, φo))` over the upper hemisphere of outgoing directions.
 ///
-/// A scan over θo (19 angles from 0 to just below 90°; and over φo, 12 azimuths, when the model
-/// is anisotropic) finds the best grid point; golden-section searches in θo (alternating with
-/// φo for anisotropic models) over the neighbouring grid cells refine it to 1e-7 rad. The
-/// search runs without the engine's cross-check; the final maximum is recomputed with it.
-pub fn max_albedo(
-    model: &dyn Brdf,
-    config: &IntegrationConfig,
-) -> Result<MaxAlbedo, AlbedoNonFinite> {
-    let fast = config.without_cross_check();
+/// A scan over θo (19 angles from 0 to [`MAX_THETA_O`]; times 12 azimuths when not
+/// `isotropic`) finds the best grid point; golden-section searches in θo (alternating with φo
+/// when not isotropic) over the neighbouring grid cells refine it to 1e-7 rad. The grid points
+/// and every point evaluated compete, so a maximum at θo = 0 is found exactly. Returns the best
+/// value with its (θo, φo), the scan and the number of evaluations of `f`.
+pub fn search_max<T: Clone + Send, E: Send>(
+    f: &(dyn Fn(f64, f64) -> Result<T, E> + Sync),
+    key: fn(&T) -> f64,
+    isotropic: bool,
+) -> Result<Searched<T>, E> {
     let n_theta = 19;
     let thetas: Vec<f64> =
         (0..n_theta).map(|i| MAX_THETA_O * i as f64 / (n_theta - 1) as f64).collect();
-    let phis: Vec<f64> = if model.is_isotropic() {
+    let phis: Vec<f64> = if isotropic {
         vec![0.0]
     } else {
         (0..12).map(|j| std::f64::consts::TAU * j as f64 / 12.0).collect()
     };
     let grid: Vec<(f64, f64)> =
         phis.iter().flat_map(|&p| thetas.iter().map(move |&t| (t, p))).collect();
-    let scan: Vec<Albedo> =
-        grid.par_iter().map(|&(t, p)| albedo(model, t, p, &fast)).collect::<Result<_, _>>()?;
-    let mut computed = scan.len();
-    let best = scan
+    let scan: Vec<(f64, f64, T)> = grid
+        .par_iter()
+        .map(|&(t, p)| f(t, p).map(|v| (t, p, v)))
+        .collect::<Result<_, _>>()?;
+    let mut evaluations = scan.len();
+    let mut best = scan
         .iter()
-        .max_by(|a, b| a.max_channel().total_cmp(&b.max_channel()))
-        .copied()
+        .max_by(|a, b| key(&a.2).total_cmp(&key(&b.2)))
+        .cloned()
         .expect("the scan grid is not empty");
     let dt = thetas[1] - thetas[0];
-    let (mut t, mut p) = (best.theta_o, best.phi_o);
-    let rounds = if phis.len() > 1 { 3 } else { 1 };
     let dp = std::f64::consts::TAU / 12.0;
-    for _ in 0..rounds {
-        let mut f = |x: f64| {
-            computed += 1;
-            albedo(model, x, p, &fast).map(|a| a.max_channel())
+    let (mut t, mut p) = (best.0, best.1);
+    for _ in 0..if isotropic { 1 } else { 3 } {
+        let mut ft = |x: f64| {
+            evaluations += 1;
+            let v = f(x, p)?;
+            let k = key(&v);
+            if k > key(&best.2) {
+                best = (x, p, v);
+            }
+            Ok(k)
         };
-        t = golden_max(&mut f, (t - dt).max(0.0), (t + dt).min(MAX_THETA_O), 1e-7)?.0;
-        if phis.len() > 1 {
-            let mut g = |y: f64| {
-                computed += 1;
-                albedo(model, t, y, &fast).map(|a| a.max_channel())
+        t = golden_max(&mut ft, (t - dt).max(0.0), (t + dt).min(MAX_THETA_O), 1e-7)?.0;
+        if !isotropic {
+            let mut fp = |y: f64| {
+                evaluations += 1;
+                let v = f(t, y)?;
+                let k = key(&v);
+                if k > key(&best.2) {
+                    best = (t, y.rem_euclid(std::f64::consts::TAU), v);
+                }
+                Ok(k)
             };
-            p = golden_max(&mut g, p - dp, p + dp, 1e-7)?.0.rem_euclid(std::f64::consts::TAU);
+            p = golden_max(&mut fp, p - dp, p + dp, 1e-7)?.0.rem_euclid(std::f64::consts::TAU);
         }
     }
-    let mut at = albedo(model, t, p, config)?;
-    computed += 1;
-    if best.max_channel() > at.max_channel() {
-        at = albedo(model, best.theta_o, best.phi_o, config)?;
-        computed += 1;
-    }
-    Ok(MaxAlbedo { at, scan, albedos_computed: computed })
+    Ok(Searched { theta_o: best.0, phi_o: best.1, best: best.2, scan, evaluations })
+}
+
+/// The result of [`search_max`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct Searched<T> {
+    /// θo of the maximum.
+    pub theta_o: f64,
+    /// φo of the maximum.
+    pub phi_o: f64,
+    /// The value there.
+    pub best: T,
+    /// The scan: (θo, φo, value).
+    pub scan: Vec<(f64, f64, T)>,
+    /// Evaluations of the function.
+    pub evaluations: usize,
+}
+
+/// The maximum over outgoing directions of the largest channel of ρ, located by
+/// [`search_max`] without the engine's cross-check; the final maximum is recomputed with it.
+pub fn max_albedo(
+    model: &dyn Brdf,
+    config: &IntegrationConfig,
+) -> Result<MaxAlbedo, AlbedoNonFinite> {
+    let fast = config.without_cross_check();
+    let f = |t: f64, p: f64| albedo(model, t, p, &fast);
+    let s = search_max(&f, Albedo::max_channel, model.is_isotropic())?;
+    let at = albedo(model, s.theta_o, s.phi_o, config)?;
+    Ok(MaxAlbedo {
+        at,
+        scan: s.scan.into_iter().map(|x| x.2).collect(),
+        albedos_computed: s.evaluations + 1,
+    })
 }

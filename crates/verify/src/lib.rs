@@ -30,6 +30,8 @@ pub mod checks;
 pub mod chi2;
 pub mod directions;
 pub mod integrate;
+pub mod normalize;
+pub mod properties;
 pub mod report;
 
 pub use checks::{CheckConfig, run_check, verify_model};

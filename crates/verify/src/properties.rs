@@ -1,0 +1,300 @@
+//! Property tests for new models: proptest strategies over directions, one function per
+//! property, and [`brdf_property_tests!`](crate::brdf_property_tests) which gives any type
+//! implementing [`Brdf`] the whole suite as `#[test]`s.
+//!
+//! Each property runs a deterministic proptest [`TestRunner`] (ChaCha, fixed seed: the same
+//! cases on every run) and, on failure, shrinks the input to a minimal failing case: the
+//! message names the property, what is wrong, and the shrunk directions.
+//!
+//! ```
+//! use brdf::{Brdf, BrdfSample, Rgb};
+//! use glam::{DVec2, DVec3};
+//!
+//! /// A Lambertian that forgot the 1/π.
+//! struct TooBright;
+//! impl Brdf for TooBright {
+//!     fn name(&self) -> String { "too bright".into() }
+//!     fn eval(&self, wi: DVec3, wo: DVec3) -> Rgb {
+//!         if wi.z > 0.0 && wo.z > 0.0 { Rgb::ONE } else { Rgb::ZERO }
+//!     }
+//!     fn sample(&self, wo: DVec3, u: DVec2) -> Option<BrdfSample> {
+//!         let wi = brdf::warp::sample_cosine_hemisphere(u);
+//!         BrdfSample::from_eval(wi, self.pdf(wi, wo), self.eval_cos(wi, wo))
+//!     }
+//!     fn pdf(&self, wi: DVec3, wo: DVec3) -> f64 {
+//!         if wo.z > 0.0 { brdf::warp::cosine_hemisphere_pdf(wi) } else { 0.0 }
+//!     }
+//! }
+//! let cfg = verify::properties::PropertyConfig::default();
+//! assert!(verify::properties::reciprocity(&TooBright, &cfg).is_ok());
+//! let err = verify::properties::energy(&TooBright, &cfg).unwrap_err();
+//! assert!(err.contains("albedo"), "{err}");
+//! ```
+//!
+//! # What a failure looks like
+//!
+//! The deliberately broken Blinn–Phong of `examples/new_model.rs` (normalized with the
+//! cosine of the *outgoing* direction, which breaks reciprocity) fails like this (output of
+//! `cargo test --example new_model`, captured from a real run):
+//!
+//! ```text
+#![doc = include_str!("../docs/broken_blinn_phong_failure.txt")]
+//! ```
+
+use std::f64::consts::{FRAC_PI_2, TAU};
+
+use brdf::Brdf;
+use brdf::geometry::spherical_direction;
+use glam::{DVec2, DVec3};
+use proptest::prelude::*;
+use proptest::test_runner::{Config, RngAlgorithm, TestCaseError, TestError, TestRng, TestRunner};
+
+use crate::checks::relative_difference;
+use crate::report::Direction;
+
+/// A direction of the whole sphere, uniform in solid angle; shrinks towards the pole.
+pub fn sphere_direction() -> impl Strategy<Value = DVec3> {
+    (0.0..1.0f64, 0.0..TAU).prop_map(|(u, phi)| brdf::geometry::direction_from_cos_theta(1.0 - 2.0 * u, phi))
+}
+
+/// A direction of the open upper hemisphere, uniform in solid angle.
+pub fn hemisphere_direction() -> impl Strategy<Value = DVec3> {
+    (0.0..1.0f64, 0.0..TAU)
+        .prop_map(|(u, phi)| brdf::geometry::direction_from_cos_theta((1.0 - u).max(1e-12), phi))
+}
+
+/// A direction within 1e-3 rad above the horizon (θ ∈ [π/2 − 1e-3, π/2 − 1e-12]).
+pub fn near_horizon() -> impl Strategy<Value = DVec3> {
+    (1e-12..1e-3f64, 0.0..TAU).prop_map(|(d, phi)| spherical_direction(FRAC_PI_2 - d, phi))
+}
+
+/// A direction within 1e-3 rad of the normal.
+pub fn near_pole() -> impl Strategy<Value = DVec3> {
+    (0.0..1e-3f64, 0.0..TAU).prop_map(|(t, phi)| spherical_direction(t, phi))
+}
+
+/// An upper-hemisphere direction: uniform most of the time, near the horizon or the pole
+/// otherwise (where models divide by cos θ or lose precision).
+pub fn upper_direction() -> impl Strategy<Value = DVec3> {
+    prop_oneof![6 => hemisphere_direction(), 2 => near_horizon(), 2 => near_pole()]
+}
+
+/// A pair (wi, wo) of upper-hemisphere directions.
+pub fn direction_pair() -> impl Strategy<Value = (DVec3, DVec3)> {
+    (upper_direction(), upper_direction())
+}
+
+/// Uniform numbers u ∈ [0, 1)², the corners included now and then.
+pub fn unit_square() -> impl Strategy<Value = DVec2> {
+    let one = prop_oneof![8 => 0.0..1.0f64, 1 => Just(0.0), 1 => Just(brdf::warp::ONE_MINUS_EPSILON)];
+    (one.clone(), one).prop_map(|(a, b)| DVec2::new(a, b))
+}
+
+/// Number of cases and tolerances of the properties.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PropertyConfig {
+    /// Cases per pointwise property.
+    pub cases: u32,
+    /// Cases of the energy property (each one an albedo integral).
+    pub energy_cases: u32,
+    /// Relative tolerance of reciprocity and of the sample/pdf/weight consistency.
+    pub tolerance: f64,
+    /// Values below this (absolute) count as equal in the relative differences.
+    pub floor: f64,
+    /// Albedo ≤ 1 + energy_tolerance.
+    pub energy_tolerance: f64,
+}
+
+impl Default for PropertyConfig {
+    fn default() -> Self {
+        PropertyConfig { cases: 512, energy_cases: 16, tolerance: 1e-9, floor: 1e-12, energy_tolerance: 1e-6 }
+    }
+}
+
+fn runner(cases: u32) -> TestRunner {
+    let config = Config { cases, failure_persistence: None, ..Config::default() };
+    TestRunner::new_with_rng(config, TestRng::deterministic_rng(RngAlgorithm::ChaCha))
+}
+
+fn pair_text(wi: DVec3, wo: DVec3) -> String {
+    format!("wi = {} {:?}, wo = {} {:?}", Direction::from(wi), wi.to_array(), Direction::from(wo), wo.to_array())
+}
+
+fn report<T: std::fmt::Debug>(property: &str, r: Result<(), TestError<T>>) -> Result<(), String> {
+    match r {
+        Ok(()) => Ok(()),
+        Err(TestError::Fail(reason, minimal)) => Err(format!(
+            "property `{property}` failed: {}\n  minimal failing input (after shrinking): {minimal:?}",
+            reason.message()
+        )),
+        Err(TestError::Abort(reason)) => Err(format!("property `{property}` aborted: {}", reason.message())),
+    }
+}
+
+fn fail(msg: String) -> TestCaseError {
+    TestCaseError::fail(msg)
+}
+
+/// f ≥ 0 in every channel.
+pub fn positivity(model: &dyn Brdf, c: &PropertyConfig) -> Result<(), String> {
+    report("positivity", runner(c.cases).run(&direction_pair(), |(wi, wo)| {
+        let f = model.eval(wi, wo);
+        if f.min_channel() < 0.0 {
+            return Err(fail(format!("f = {f:?} < 0 at {}", pair_text(wi, wo))));
+        }
+        Ok(())
+    }))
+}
+
+/// f(wi, wo) = f(wo, wi) to the relative tolerance.
+pub fn reciprocity(model: &dyn Brdf, c: &PropertyConfig) -> Result<(), String> {
+    report("reciprocity", runner(c.cases).run(&direction_pair(), |(wi, wo)| {
+        let (a, b) = (model.eval(wi, wo), model.eval(wo, wi));
+        let d = (0..3).map(|k| relative_difference(a[k], b[k], c.floor)).fold(0.0, f64::max);
+        if d > c.tolerance || d.is_nan() {
+            return Err(fail(format!(
+                "f(wi, wo) = {a:?} but f(wo, wi) = {b:?} (relative difference {d:.3e}) at {}",
+                pair_text(wi, wo)
+            )));
+        }
+        Ok(())
+    }))
+}
+
+/// eval, pdf and the sample are finite; eval and pdf are 0 when wi is below the horizon.
+pub fn finite_values(model: &dyn Brdf, c: &PropertyConfig) -> Result<(), String> {
+    let s = (sphere_direction(), upper_direction(), unit_square());
+    report("finite_values", runner(c.cases).run(&s, |(wi, wo, u)| {
+        let f = model.eval(wi, wo);
+        let pdf = model.pdf(wi, wo);
+        if !f.is_finite() || !pdf.is_finite() {
+            return Err(fail(format!("f = {f:?}, pdf = {pdf} at {}", pair_text(wi, wo))));
+        }
+        if wi.z < 0.0 && (!f.is_black() || pdf != 0.0) {
+            return Err(fail(format!("below the horizon f = {f:?}, pdf = {pdf} at {}", pair_text(wi, wo))));
+        }
+        if let Some(s) = model.sample(wo, u) {
+            if !s.wi.is_finite() || !s.pdf.is_finite() || !s.weight.is_finite() {
+                return Err(fail(format!("sample(wo, u = {u:?}) = {s:?} at wo = {:?}", wo.to_array())));
+            }
+        }
+        Ok(())
+    }))
+}
+
+/// Every draw: wi a unit vector above the horizon, pdf(wi) = sample.pdf > 0, and
+/// weight = f·cos θi/pdf.
+pub fn sample_consistency(model: &dyn Brdf, c: &PropertyConfig) -> Result<(), String> {
+    let s = (upper_direction(), unit_square());
+    report("sample_consistency", runner(c.cases).run(&s, |(wo, u)| {
+        let Some(s) = model.sample(wo, u) else { return Ok(()) };
+        let at = format!("wo = {} {:?}, u = {:?} → wi = {:?}", Direction::from(wo), wo.to_array(), u, s.wi.to_array());
+        if (s.wi.length() - 1.0).abs() > 1e-9 || s.wi.z <= 0.0 || !(s.pdf > 0.0) {
+            return Err(fail(format!("invalid draw (|wi| = {}, pdf = {}): {at}", s.wi.length(), s.pdf)));
+        }
+        let pdf = model.pdf(s.wi, wo);
+        let dp = relative_difference(s.pdf, pdf, c.floor);
+        if dp > c.tolerance || dp.is_nan() {
+            return Err(fail(format!("sample.pdf = {} but pdf(wi, wo) = {pdf}: {at}", s.pdf)));
+        }
+        let expected = model.eval_cos(s.wi, wo) / s.pdf;
+        let dw = (0..3).map(|k| relative_difference(s.weight[k], expected[k], c.floor)).fold(0.0, f64::max);
+        if dw > c.tolerance || dw.is_nan() {
+            return Err(fail(format!("weight = {:?} but f·cos θi/pdf = {expected:?}: {at}", s.weight)));
+        }
+        Ok(())
+    }))
+}
+
+/// pdf > 0 wherever f·cos θi > 0.
+pub fn pdf_support(model: &dyn Brdf, c: &PropertyConfig) -> Result<(), String> {
+    report("pdf_support", runner(c.cases).run(&direction_pair(), |(wi, wo)| {
+        let f_cos = model.eval_cos(wi, wo);
+        let pdf = model.pdf(wi, wo);
+        if f_cos.max_channel() > 0.0 && !(pdf > 0.0) {
+            return Err(fail(format!("f·cos θi = {f_cos:?} > 0 but pdf = {pdf} at {}", pair_text(wi, wo))));
+        }
+        Ok(())
+    }))
+}
+
+/// The albedo at random outgoing directions is at most 1 + tolerance (integration engine).
+pub fn energy(model: &dyn Brdf, c: &PropertyConfig) -> Result<(), String> {
+    let cfg = crate::integrate::IntegrationConfig::default().with_rel_tol(1e-9);
+    report("energy", runner(c.energy_cases).run(&upper_direction(), |wo| {
+        let (t, p) = brdf::geometry::spherical_angles(wo);
+        match crate::albedo::albedo(model, t, p, &cfg) {
+            Err(e) => Err(fail(format!("non-finite integrand: {e}"))),
+            Ok(a) if a.max_channel() > 1.0 + c.energy_tolerance => Err(fail(format!(
+                "albedo {:?} > 1 at wo = {} {:?}",
+                a.channels,
+                Direction::from(wo),
+                wo.to_array()
+            ))),
+            Ok(_) => Ok(()),
+        }
+    }))
+}
+
+/// Panics with the property's message (for use in `#[test]`s).
+#[track_caller]
+pub fn assert_property(result: Result<(), String>) {
+    if let Err(message) = result {
+        panic!("{message}");
+    }
+}
+
+/// Gives a model the whole property suite: a module `$name` of `#[test]`s — `positivity`,
+/// `reciprocity`, `finite_values`, `sample_consistency`, `pdf_support`, `energy`.
+///
+/// ```ignore
+/// verify::brdf_property_tests!(lambertian, brdf::Lambertian::new(brdf::Rgb::splat(0.8)).unwrap());
+/// ```
+///
+/// An optional third argument is a [`PropertyConfig`].
+#[macro_export]
+macro_rules! brdf_property_tests {
+    ($name:ident, $model:expr) => {
+        $crate::brdf_property_tests!($name, $model, $crate::properties::PropertyConfig::default());
+    };
+    ($name:ident, $model:expr, $config:expr) => {
+        #[cfg(test)]
+        mod $name {
+            #[allow(unused_imports)]
+            use super::*;
+            $crate::brdf_property_tests!(@one $model, $config, positivity);
+            $crate::brdf_property_tests!(@one $model, $config, reciprocity);
+            $crate::brdf_property_tests!(@one $model, $config, finite_values);
+            $crate::brdf_property_tests!(@one $model, $config, sample_consistency);
+            $crate::brdf_property_tests!(@one $model, $config, pdf_support);
+            $crate::brdf_property_tests!(@one $model, $config, energy);
+        }
+    };
+    (@one $model:expr, $config:expr, $property:ident) => {
+        #[test]
+        fn $property() {
+            let model = $model;
+            $crate::properties::assert_property($crate::properties::$property(&model, &$config));
+        }
+    };
+}
+
+#[cfg(test)]
+mod tests {
+    use brdf::{Lambertian, Phong, PhongNormalization, Rgb};
+
+    crate::brdf_property_tests!(lambertian, Lambertian::new(Rgb::new(0.8, 0.5, 0.2)).unwrap());
+    crate::brdf_property_tests!(phong_energy, Phong::new(50.0, Rgb::ONE, PhongNormalization::Energy).unwrap());
+    crate::brdf_property_tests!(
+        modified_phong,
+        brdf::ModifiedPhong::new(Rgb::splat(0.5), Rgb::splat(0.5), 20.0, PhongNormalization::Energy).unwrap()
+    );
+
+    #[test]
+    fn failures_shrink_to_a_minimal_pair() {
+        let c = (12.0 + 1.0) / std::f64::consts::TAU;
+        let m = Phong::new(10.0, Rgb::ONE, PhongNormalization::Constant(c)).unwrap();
+        let err = super::energy(&m, &super::PropertyConfig::default()).unwrap_err();
+        assert!(err.contains("albedo") && err.contains("minimal failing input"), "{err}");
+    }
+}
