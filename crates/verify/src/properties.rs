@@ -38,8 +38,13 @@
 //! `cargo test --example new_model`, captured from a real run):
 //!
 //! ```text
-#![doc = include_str!("../docs/broken_blinn_phong_failure.txt")]
+//! property `reciprocity` failed: f(wi, wo) = Rgb([0.2577859307636969, 0.2577859307636969, 0.2577859307636969]) but f(wo, wi) = Rgb([0.21389421827429636, 0.21389421827429636, 0.21389421827429636]) (relative difference 1.703e-1) at wi = (θ 0.0000°, φ 0.0000°) [0.0, 0.0, 1.0], wo = (θ 33.9284°, φ 0.0000°) [0.5581563260242686, 0.0, 0.8297358107970816]
+//!   minimal failing input (after shrinking): (DVec3(0.0, 0.0, 1.0), DVec3(0.5581563260242686, 0.0, 0.8297358107970816))
 //! ```
+//!
+//! The shrinker moved wi to the normal (θ = 0, φ = 0) and wo to azimuth 0: the smallest pair
+//! that still shows f(wi, wo) ≠ f(wo, wi) — here f carries cos θi, so the two differ by the
+//! ratio of the cosines, cos 0 / cos 33.93° = 1.205.
 
 use std::f64::consts::{FRAC_PI_2, TAU};
 
