@@ -23,7 +23,12 @@ struct BlinnPhong {
 
 impl Brdf for BlinnPhong {
     fn name(&self) -> String {
-        format!("BlinnPhong(ks = {}, n = {}{})", self.ks, self.n, if self.cos_in_f { ", cos θi in f" } else { "" })
+        format!(
+            "BlinnPhong(ks = {}, n = {}{})",
+            self.ks,
+            self.n,
+            if self.cos_in_f { ", cos θi in f" } else { "" }
+        )
     }
     fn eval(&self, wi: DVec3, wo: DVec3) -> Rgb {
         if wi.z <= 0.0 || wo.z <= 0.0 {
@@ -45,6 +50,29 @@ impl Brdf for BlinnPhong {
     }
 }
 
+fn main() {
+    let config = verify::CheckConfig::default();
+    for model in [
+        BlinnPhong { ks: 0.8, n: 40.0, cos_in_f: false },
+        BlinnPhong { ks: 0.8, n: 40.0, cos_in_f: true },
+    ] {
+        let report = verify::verify_model(&model, &verify::CheckName::ALL, &config);
+        println!("{}: {}", report.model, if report.passed { "PASS" } else { "FAIL" });
+        for c in &report.checks {
+            println!(
+                "  {:<20} {}  {}",
+                c.name.as_str(),
+                if c.passed { "pass" } else { "FAIL" },
+                c.summary
+            );
+        }
+    }
+    let broken = BlinnPhong { ks: 0.8, n: 40.0, cos_in_f: true };
+    if let Err(message) = verify::properties::reciprocity(&broken, &Default::default()) {
+        println!("\nproperty test of the broken variant:\n{message}");
+    }
+}
+
 // The whole property suite (positivity, reciprocity, finite values, sample/pdf/weight
 // consistency, pdf support, energy at random wo) for the model, in one line.
 verify::brdf_property_tests!(blinn_phong, BlinnPhong { ks: 0.8, n: 40.0, cos_in_f: false });
@@ -59,20 +87,5 @@ mod broken {
         let broken = BlinnPhong { ks: 0.8, n: 40.0, cos_in_f: true };
         let err = verify::properties::reciprocity(&broken, &Default::default()).unwrap_err();
         assert!(err.contains("minimal failing input"), "{err}");
-    }
-}
-
-fn main() {
-    let config = verify::CheckConfig::default();
-    for model in [BlinnPhong { ks: 0.8, n: 40.0, cos_in_f: false }, BlinnPhong { ks: 0.8, n: 40.0, cos_in_f: true }] {
-        let report = verify::verify_model(&model, &verify::CheckName::ALL, &config);
-        println!("{}: {}", report.model, if report.passed { "PASS" } else { "FAIL" });
-        for c in &report.checks {
-            println!("  {:<20} {}  {}", c.name.as_str(), if c.passed { "pass" } else { "FAIL" }, c.summary);
-        }
-    }
-    let broken = BlinnPhong { ks: 0.8, n: 40.0, cos_in_f: true };
-    if let Err(message) = verify::properties::reciprocity(&broken, &Default::default()) {
-        println!("\nproperty test of the broken variant:\n{message}");
     }
 }

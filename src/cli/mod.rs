@@ -1,9 +1,13 @@
 //! The subcommands, one module each, and what they share: argument parsing and errors.
 
+mod albedo;
 pub mod args;
+mod chi2;
 mod eval;
+mod normalize;
 mod sample;
 mod tabulate;
+mod verify;
 
 use std::process::ExitCode;
 
@@ -25,6 +29,10 @@ enum Command {
     Eval(eval::EvalArgs),
     Sample(sample::SampleArgs),
     Tabulate(tabulate::TabulateArgs),
+    Verify(verify::VerifyArgs),
+    Normalize(normalize::NormalizeArgs),
+    Albedo(albedo::AlbedoArgs),
+    Chi2(chi2::Chi2Args),
 }
 
 /// Runs one command line.
@@ -33,7 +41,17 @@ pub fn run(cli: Cli) -> Result<ExitCode, CliError> {
         Command::Eval(a) => eval::run(a),
         Command::Sample(a) => sample::run(a),
         Command::Tabulate(a) => tabulate::run(a),
+        Command::Verify(a) => verify::run(a),
+        Command::Normalize(a) => normalize::run(a),
+        Command::Albedo(a) => albedo::run(a),
+        Command::Chi2(a) => chi2::run(a),
     }
+}
+
+/// The exit code of a command that ran to the end: 0 when every verdict passed, 1 when one
+/// failed. (Errors exit with [`CliError::exit_code`].)
+pub fn verdict(passed: bool) -> ExitCode {
+    if passed { ExitCode::SUCCESS } else { ExitCode::from(1) }
 }
 
 /// An error that ends the program: bad input (exit code 2) or a failed step.
@@ -45,11 +63,21 @@ pub enum CliError {
     /// A model could not be built or loaded: exit code 2.
     #[error(transparent)]
     Brdf(#[from] brdf::BrdfError),
+    /// A plot or picture could not be written: exit code 2.
+    #[error(transparent)]
+    Plot(#[from] crate::plot::PlotError),
+    /// The computation could not reach a verdict (e.g. a model returned NaN where a number
+    /// was needed): exit code 1, like a failed check.
+    #[error("{0}")]
+    Failed(String),
 }
 
 impl CliError {
     /// The process exit code for this error.
     pub fn exit_code(&self) -> u8 {
-        2
+        match self {
+            CliError::Failed(_) => 1,
+            _ => 2,
+        }
     }
 }

@@ -5,8 +5,10 @@
 //! A figure is anything that implements [`Figure`]: it draws itself on a plotters drawing area
 //! of any backend, and [`render`] picks the backend from the file name.
 
+mod heatmap;
 mod line_chart;
 
+pub use heatmap::{ColourMap, heatmap};
 pub use line_chart::{LineChart, Scale, Series};
 
 use std::path::Path;

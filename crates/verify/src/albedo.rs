@@ -90,9 +90,8 @@ pub fn albedo(
             }
             v[c]
         };
-        let r = integrate(&g, Domain::UpperHemisphere, hint, config).map_err(|e: NonFinite| {
-            AlbedoNonFinite { wi: e.direction, wo, value: e.value }
-        })?;
+        let r = integrate(&g, Domain::UpperHemisphere, hint, config)
+            .map_err(|e: NonFinite| AlbedoNonFinite { wi: e.direction, wo, value: e.value })?;
         channels[c] = r.value;
         done[c] = true;
         error = error.max(r.error_estimate);
@@ -196,10 +195,8 @@ pub fn search_max<T: Clone + Send, E: Send>(
     };
     let grid: Vec<(f64, f64)> =
         phis.iter().flat_map(|&p| thetas.iter().map(move |&t| (t, p))).collect();
-    let scan: Vec<(f64, f64, T)> = grid
-        .par_iter()
-        .map(|&(t, p)| f(t, p).map(|v| (t, p, v)))
-        .collect::<Result<_, _>>()?;
+    let scan: Vec<(f64, f64, T)> =
+        grid.par_iter().map(|&(t, p)| f(t, p).map(|v| (t, p, v))).collect::<Result<_, _>>()?;
     let mut evaluations = scan.len();
     let mut best = scan
         .iter()
@@ -257,7 +254,9 @@ pub fn max_albedo(
     model: &dyn Brdf,
     config: &IntegrationConfig,
 ) -> Result<MaxAlbedo, AlbedoNonFinite> {
-    let fast = config.without_cross_check();
+    // The search only locates the maximum: a looser tolerance and no cross-check; the value
+    // at the maximum is recomputed with the full configuration.
+    let fast = config.without_cross_check().with_rel_tol(config.rel_tol.max(1e-9));
     let f = |t: f64, p: f64| albedo(model, t, p, &fast);
     let s = search_max(&f, Albedo::max_channel, model.is_isotropic())?;
     let at = albedo(model, s.theta_o, s.phi_o, config)?;

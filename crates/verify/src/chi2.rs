@@ -19,14 +19,14 @@
 use std::f64::consts::TAU;
 
 use brdf::Brdf;
-use brdf::geometry::{azimuth, direction_from_cos_theta};
+use brdf::geometry::direction_from_cos_theta;
 use glam::{DVec2, DVec3};
 use rand::{RngExt, SeedableRng};
 use rayon::prelude::*;
 use serde::Serialize;
 use statrs::distribution::{ChiSquared, ContinuousCDF};
 
-use crate::integrate::{Domain, IntegrationConfig, Rule, integrate, integrate_line};
+use crate::integrate::{Domain, IntegrationConfig, Rule, integrate, integrate_line_until};
 use crate::report::Direction;
 
 /// Parameters of one chi-square test.
@@ -49,7 +49,14 @@ pub struct Chi2Config {
 
 impl Default for Chi2Config {
     fn default() -> Self {
-        Chi2Config { rows: 50, cols: 100, samples: 1_000_000, seed: 1, significance: 0.01, tests: 1 }
+        Chi2Config {
+            rows: 50,
+            cols: 100,
+            samples: 1_000_000,
+            seed: 1,
+            significance: 0.01,
+            tests: 1,
+        }
     }
 }
 
@@ -122,13 +129,20 @@ fn histogram(model: &dyn Brdf, wo: DVec3, c: &Chi2Config) -> Vec<u64> {
         .reduce(|| vec![0u64; cells + 2], |a, b| a.iter().zip(&b).map(|(x, y)| x + y).collect())
 }
 
-/// The cell of a direction.
+/// The cell of a unit direction: row from cos θ, column from φ.
+#[inline]
 pub fn cell_of(w: DVec3, rows: usize, cols: usize) -> usize {
-    let z = (w.z / w.length()).clamp(-1.0, 1.0);
+    let z = w.z.clamp(-1.0, 1.0);
     let r = (((1.0 - z) * 0.5 * rows as f64) as usize).min(rows - 1);
-    let k = ((azimuth(w) / TAU * cols as f64) as usize).min(cols - 1);
+    let phi = w.y.atan2(w.x);
+    let phi = if phi < 0.0 { phi + TAU } else { phi };
+    let k = ((phi * (cols as f64 / TAU)) as usize).min(cols - 1);
     r * cols + k
 }
+
+/// Evaluations one cell may spend before its bisection stops (a discontinuous pdf, such as a
+/// table's piecewise-constant one, would otherwise be bisected without end along its jumps).
+const CELL_BUDGET: u64 = 40_000;
 
 /// ∫ pdf over one cell, to the absolute target `tol` (probability units).
 fn cell_probability(
@@ -139,11 +153,17 @@ fn cell_probability(
     p1: f64,
     tol: f64,
 ) -> f64 {
+    let spent = std::cell::Cell::new(0u64);
+    let stop = || spent.get() > CELL_BUDGET;
     let inner = |z: f64| {
-        let f = |phi: f64| pdf(direction_from_cos_theta(z, phi));
-        integrate_line(&f, p0, p1, 0.1 * tol / (z1 - z0), Rule::ClenshawCurtis, 10).value
+        let f = |phi: f64| {
+            spent.set(spent.get() + 1);
+            pdf(direction_from_cos_theta(z, phi))
+        };
+        integrate_line_until(&f, p0, p1, 0.1 * tol / (z1 - z0), Rule::ClenshawCurtis, 10, &stop)
+            .value
     };
-    integrate_line(&inner, z0, z1, 0.5 * tol, Rule::ClenshawCurtis, 10).value
+    integrate_line_until(&inner, z0, z1, 0.5 * tol, Rule::ClenshawCurtis, 10, &stop).value
 }
 
 /// Expected counts per cell.
@@ -187,9 +207,10 @@ pub fn chi2_test(model: &dyn Brdf, wo: DVec3, c: &Chi2Config) -> Chi2Outcome {
     let n = c.samples as f64;
     let threshold = 1.0 - (1.0 - c.significance).powf(1.0 / c.tests.max(1) as f64);
     let engine = IntegrationConfig::default().with_rel_tol(1e-10);
-    let pdf_integral = integrate(&|w: DVec3| model.pdf(w, wo), Domain::Sphere, model.lobe(wo), &engine)
-        .map(|r| r.value)
-        .unwrap_or(f64::NAN);
+    let (pdf_integral, pdf_error) =
+        integrate(&|w: DVec3| model.pdf(w, wo), Domain::Sphere, model.lobe(wo), &engine)
+            .map(|r| (r.value, r.error_estimate))
+            .unwrap_or((f64::NAN, 0.0));
     let mut out = Chi2Outcome {
         wo: wo.into(),
         samples: c.samples,
@@ -216,7 +237,7 @@ pub fn chi2_test(model: &dyn Brdf, wo: DVec3, c: &Chi2Config) -> Chi2Outcome {
         out.reason = Some("the pdf is not finite everywhere".into());
         return out;
     }
-    if pdf_integral > 1.0 + 1e-7 {
+    if pdf_integral - pdf_error > 1.0 + 1e-7 {
         out.reason = Some(format!("the pdf integrates to {pdf_integral:.9} > 1"));
         return out;
     }
@@ -239,8 +260,7 @@ pub fn chi2_test(model: &dyn Brdf, wo: DVec3, c: &Chi2Config) -> Chi2Outcome {
         bins.push((e_fail, hist[cells] as f64));
     }
     if impossible > 0 {
-        out.reason =
-            Some(format!("{impossible} draws landed where the pdf integrates to zero"));
+        out.reason = Some(format!("{impossible} draws landed where the pdf integrates to zero"));
         return out;
     }
     bins.sort_by(|a, b| a.0.total_cmp(&b.0));

@@ -90,8 +90,11 @@ pub fn lobe_integral(
     domain: Domain,
     config: &IntegrationConfig,
 ) -> Result<Integral, LobeNonFinite> {
-    integrate(&|wi: DVec3| g(wi, wo), domain, None, config)
-        .map_err(|e| LobeNonFinite { wi: e.direction, wo, value: e.value })
+    integrate(&|wi: DVec3| g(wi, wo), domain, None, config).map_err(|e| LobeNonFinite {
+        wi: e.direction,
+        wo,
+        value: e.value,
+    })
 }
 
 /// The C that makes `C ∫ g(·, wo) dω = 1` over `domain`.
@@ -106,9 +109,9 @@ pub fn lobe_constant(
     Ok(Constant::from_integral(&r, t, p, r.evaluations))
 }
 
-/// The energy-normalizing C: the largest albedo `∫_{H²} C·g(wi, wo) cos θi dωi` over wo equals
-/// 1. The maximum is searched over θo (and φo unless `isotropic`) with [`search_max`]; the final
-/// integral is cross-checked.
+/// The energy-normalizing C, for which the largest albedo `∫_{H²} C·g(wi, wo) cos θi dωi`
+/// over wo is one. The maximum is searched over θo (and φo unless `isotropic`) with [`search_max`]; the
+/// final integral is cross-checked.
 pub fn energy_constant(
     g: &Lobe<'_>,
     isotropic: bool,
@@ -144,7 +147,7 @@ pub fn looks_isotropic(g: &Lobe<'_>) -> bool {
     pairs.iter().all(|&(a, b)| {
         let v = g(a, b);
         (1..8).all(|k| {
-            let rot = glam::DQuat::from_rotation_z(k as f64 * 0.785_398_163_397_448_3);
+            let rot = glam::DQuat::from_rotation_z(k as f64 * std::f64::consts::FRAC_PI_4);
             let w = g(rot * a, rot * b);
             (v.is_nan() && w.is_nan()) || (v - w).abs() <= 1e-12 * v.abs().max(w.abs()).max(1e-300)
         })

@@ -59,7 +59,8 @@ use crate::report::Direction;
 
 /// A direction of the whole sphere, uniform in solid angle; shrinks towards the pole.
 pub fn sphere_direction() -> impl Strategy<Value = DVec3> {
-    (0.0..1.0f64, 0.0..TAU).prop_map(|(u, phi)| brdf::geometry::direction_from_cos_theta(1.0 - 2.0 * u, phi))
+    (0.0..1.0f64, 0.0..TAU)
+        .prop_map(|(u, phi)| brdf::geometry::direction_from_cos_theta(1.0 - 2.0 * u, phi))
 }
 
 /// A direction of the open upper hemisphere, uniform in solid angle.
@@ -91,7 +92,8 @@ pub fn direction_pair() -> impl Strategy<Value = (DVec3, DVec3)> {
 
 /// Uniform numbers u ∈ [0, 1)², the corners included now and then.
 pub fn unit_square() -> impl Strategy<Value = DVec2> {
-    let one = prop_oneof![8 => 0.0..1.0f64, 1 => Just(0.0), 1 => Just(brdf::warp::ONE_MINUS_EPSILON)];
+    let one =
+        prop_oneof![8 => 0.0..1.0f64, 1 => Just(0.0), 1 => Just(brdf::warp::ONE_MINUS_EPSILON)];
     (one.clone(), one).prop_map(|(a, b)| DVec2::new(a, b))
 }
 
@@ -112,7 +114,13 @@ pub struct PropertyConfig {
 
 impl Default for PropertyConfig {
     fn default() -> Self {
-        PropertyConfig { cases: 512, energy_cases: 16, tolerance: 1e-9, floor: 1e-12, energy_tolerance: 1e-6 }
+        PropertyConfig {
+            cases: 512,
+            energy_cases: 16,
+            tolerance: 1e-9,
+            floor: 1e-12,
+            energy_tolerance: 1e-6,
+        }
     }
 }
 
@@ -122,7 +130,13 @@ fn runner(cases: u32) -> TestRunner {
 }
 
 fn pair_text(wi: DVec3, wo: DVec3) -> String {
-    format!("wi = {} {:?}, wo = {} {:?}", Direction::from(wi), wi.to_array(), Direction::from(wo), wo.to_array())
+    format!(
+        "wi = {} {:?}, wo = {} {:?}",
+        Direction::from(wi),
+        wi.to_array(),
+        Direction::from(wo),
+        wo.to_array()
+    )
 }
 
 fn report<T: std::fmt::Debug>(property: &str, r: Result<(), TestError<T>>) -> Result<(), String> {
@@ -132,7 +146,9 @@ fn report<T: std::fmt::Debug>(property: &str, r: Result<(), TestError<T>>) -> Re
             "property `{property}` failed: {}\n  minimal failing input (after shrinking): {minimal:?}",
             reason.message()
         )),
-        Err(TestError::Abort(reason)) => Err(format!("property `{property}` aborted: {}", reason.message())),
+        Err(TestError::Abort(reason)) => {
+            Err(format!("property `{property}` aborted: {}", reason.message()))
+        }
     }
 }
 
@@ -142,103 +158,146 @@ fn fail(msg: String) -> TestCaseError {
 
 /// f ≥ 0 in every channel.
 pub fn positivity(model: &dyn Brdf, c: &PropertyConfig) -> Result<(), String> {
-    report("positivity", runner(c.cases).run(&direction_pair(), |(wi, wo)| {
-        let f = model.eval(wi, wo);
-        if f.min_channel() < 0.0 {
-            return Err(fail(format!("f = {f:?} < 0 at {}", pair_text(wi, wo))));
-        }
-        Ok(())
-    }))
+    report(
+        "positivity",
+        runner(c.cases).run(&direction_pair(), |(wi, wo)| {
+            let f = model.eval(wi, wo);
+            if f.min_channel() < 0.0 {
+                return Err(fail(format!("f = {f:?} < 0 at {}", pair_text(wi, wo))));
+            }
+            Ok(())
+        }),
+    )
 }
 
 /// f(wi, wo) = f(wo, wi) to the relative tolerance.
 pub fn reciprocity(model: &dyn Brdf, c: &PropertyConfig) -> Result<(), String> {
-    report("reciprocity", runner(c.cases).run(&direction_pair(), |(wi, wo)| {
-        let (a, b) = (model.eval(wi, wo), model.eval(wo, wi));
-        let d = (0..3).map(|k| relative_difference(a[k], b[k], c.floor)).fold(0.0, f64::max);
-        if d > c.tolerance || d.is_nan() {
-            return Err(fail(format!(
-                "f(wi, wo) = {a:?} but f(wo, wi) = {b:?} (relative difference {d:.3e}) at {}",
-                pair_text(wi, wo)
-            )));
-        }
-        Ok(())
-    }))
+    report(
+        "reciprocity",
+        runner(c.cases).run(&direction_pair(), |(wi, wo)| {
+            let (a, b) = (model.eval(wi, wo), model.eval(wo, wi));
+            let d = (0..3).map(|k| relative_difference(a[k], b[k], c.floor)).fold(0.0, f64::max);
+            if d > c.tolerance || d.is_nan() {
+                return Err(fail(format!(
+                    "f(wi, wo) = {a:?} but f(wo, wi) = {b:?} (relative difference {d:.3e}) at {}",
+                    pair_text(wi, wo)
+                )));
+            }
+            Ok(())
+        }),
+    )
 }
 
 /// eval, pdf and the sample are finite; eval and pdf are 0 when wi is below the horizon.
 pub fn finite_values(model: &dyn Brdf, c: &PropertyConfig) -> Result<(), String> {
     let s = (sphere_direction(), upper_direction(), unit_square());
-    report("finite_values", runner(c.cases).run(&s, |(wi, wo, u)| {
-        let f = model.eval(wi, wo);
-        let pdf = model.pdf(wi, wo);
-        if !f.is_finite() || !pdf.is_finite() {
-            return Err(fail(format!("f = {f:?}, pdf = {pdf} at {}", pair_text(wi, wo))));
-        }
-        if wi.z < 0.0 && (!f.is_black() || pdf != 0.0) {
-            return Err(fail(format!("below the horizon f = {f:?}, pdf = {pdf} at {}", pair_text(wi, wo))));
-        }
-        if let Some(s) = model.sample(wo, u) {
-            if !s.wi.is_finite() || !s.pdf.is_finite() || !s.weight.is_finite() {
-                return Err(fail(format!("sample(wo, u = {u:?}) = {s:?} at wo = {:?}", wo.to_array())));
+    report(
+        "finite_values",
+        runner(c.cases).run(&s, |(wi, wo, u)| {
+            let f = model.eval(wi, wo);
+            let pdf = model.pdf(wi, wo);
+            if !f.is_finite() || !pdf.is_finite() {
+                return Err(fail(format!("f = {f:?}, pdf = {pdf} at {}", pair_text(wi, wo))));
             }
-        }
-        Ok(())
-    }))
+            if wi.z < 0.0 && (!f.is_black() || pdf != 0.0) {
+                return Err(fail(format!(
+                    "below the horizon f = {f:?}, pdf = {pdf} at {}",
+                    pair_text(wi, wo)
+                )));
+            }
+            if let Some(s) = model.sample(wo, u)
+                && (!s.wi.is_finite() || !s.pdf.is_finite() || !s.weight.is_finite())
+            {
+                return Err(fail(format!(
+                    "sample(wo, u = {u:?}) = {s:?} at wo = {:?}",
+                    wo.to_array()
+                )));
+            }
+            Ok(())
+        }),
+    )
 }
 
 /// Every draw: wi a unit vector above the horizon, pdf(wi) = sample.pdf > 0, and
 /// weight = f·cos θi/pdf.
 pub fn sample_consistency(model: &dyn Brdf, c: &PropertyConfig) -> Result<(), String> {
     let s = (upper_direction(), unit_square());
-    report("sample_consistency", runner(c.cases).run(&s, |(wo, u)| {
-        let Some(s) = model.sample(wo, u) else { return Ok(()) };
-        let at = format!("wo = {} {:?}, u = {:?} → wi = {:?}", Direction::from(wo), wo.to_array(), u, s.wi.to_array());
-        if (s.wi.length() - 1.0).abs() > 1e-9 || s.wi.z <= 0.0 || !(s.pdf > 0.0) {
-            return Err(fail(format!("invalid draw (|wi| = {}, pdf = {}): {at}", s.wi.length(), s.pdf)));
-        }
-        let pdf = model.pdf(s.wi, wo);
-        let dp = relative_difference(s.pdf, pdf, c.floor);
-        if dp > c.tolerance || dp.is_nan() {
-            return Err(fail(format!("sample.pdf = {} but pdf(wi, wo) = {pdf}: {at}", s.pdf)));
-        }
-        let expected = model.eval_cos(s.wi, wo) / s.pdf;
-        let dw = (0..3).map(|k| relative_difference(s.weight[k], expected[k], c.floor)).fold(0.0, f64::max);
-        if dw > c.tolerance || dw.is_nan() {
-            return Err(fail(format!("weight = {:?} but f·cos θi/pdf = {expected:?}: {at}", s.weight)));
-        }
-        Ok(())
-    }))
+    report(
+        "sample_consistency",
+        runner(c.cases).run(&s, |(wo, u)| {
+            let Some(s) = model.sample(wo, u) else { return Ok(()) };
+            let at = format!(
+                "wo = {} {:?}, u = {:?} → wi = {:?}",
+                Direction::from(wo),
+                wo.to_array(),
+                u,
+                s.wi.to_array()
+            );
+            if (s.wi.length() - 1.0).abs() > 1e-9 || s.wi.z <= 0.0 || s.pdf.is_nan() || s.pdf <= 0.0
+            {
+                return Err(fail(format!(
+                    "invalid draw (|wi| = {}, pdf = {}): {at}",
+                    s.wi.length(),
+                    s.pdf
+                )));
+            }
+            let pdf = model.pdf(s.wi, wo);
+            let dp = relative_difference(s.pdf, pdf, c.floor);
+            if dp > c.tolerance || dp.is_nan() {
+                return Err(fail(format!("sample.pdf = {} but pdf(wi, wo) = {pdf}: {at}", s.pdf)));
+            }
+            let expected = model.eval_cos(s.wi, wo) / s.pdf;
+            let dw = (0..3)
+                .map(|k| relative_difference(s.weight[k], expected[k], c.floor))
+                .fold(0.0, f64::max);
+            if dw > c.tolerance || dw.is_nan() {
+                return Err(fail(format!(
+                    "weight = {:?} but f·cos θi/pdf = {expected:?}: {at}",
+                    s.weight
+                )));
+            }
+            Ok(())
+        }),
+    )
 }
 
 /// pdf > 0 wherever f·cos θi > 0.
 pub fn pdf_support(model: &dyn Brdf, c: &PropertyConfig) -> Result<(), String> {
-    report("pdf_support", runner(c.cases).run(&direction_pair(), |(wi, wo)| {
-        let f_cos = model.eval_cos(wi, wo);
-        let pdf = model.pdf(wi, wo);
-        if f_cos.max_channel() > 0.0 && !(pdf > 0.0) {
-            return Err(fail(format!("f·cos θi = {f_cos:?} > 0 but pdf = {pdf} at {}", pair_text(wi, wo))));
-        }
-        Ok(())
-    }))
+    report(
+        "pdf_support",
+        runner(c.cases).run(&direction_pair(), |(wi, wo)| {
+            let f_cos = model.eval_cos(wi, wo);
+            let pdf = model.pdf(wi, wo);
+            if f_cos.max_channel() > 0.0 && (pdf.is_nan() || pdf <= 0.0) {
+                return Err(fail(format!(
+                    "f·cos θi = {f_cos:?} > 0 but pdf = {pdf} at {}",
+                    pair_text(wi, wo)
+                )));
+            }
+            Ok(())
+        }),
+    )
 }
 
 /// The albedo at random outgoing directions is at most 1 + tolerance (integration engine).
 pub fn energy(model: &dyn Brdf, c: &PropertyConfig) -> Result<(), String> {
     let cfg = crate::integrate::IntegrationConfig::default().with_rel_tol(1e-9);
-    report("energy", runner(c.energy_cases).run(&upper_direction(), |wo| {
-        let (t, p) = brdf::geometry::spherical_angles(wo);
-        match crate::albedo::albedo(model, t, p, &cfg) {
-            Err(e) => Err(fail(format!("non-finite integrand: {e}"))),
-            Ok(a) if a.max_channel() > 1.0 + c.energy_tolerance => Err(fail(format!(
-                "albedo {:?} > 1 at wo = {} {:?}",
-                a.channels,
-                Direction::from(wo),
-                wo.to_array()
-            ))),
-            Ok(_) => Ok(()),
-        }
-    }))
+    report(
+        "energy",
+        runner(c.energy_cases).run(&upper_direction(), |wo| {
+            let (t, p) = brdf::geometry::spherical_angles(wo);
+            match crate::albedo::albedo(model, t, p, &cfg) {
+                Err(e) => Err(fail(format!("non-finite integrand: {e}"))),
+                Ok(a) if a.max_channel() > 1.0 + c.energy_tolerance => Err(fail(format!(
+                    "albedo {:?} > 1 at wo = {} {:?}",
+                    a.channels,
+                    Direction::from(wo),
+                    wo.to_array()
+                ))),
+                Ok(_) => Ok(()),
+            }
+        }),
+    )
 }
 
 /// Panics with the property's message (for use in `#[test]`s).
@@ -289,10 +348,19 @@ mod tests {
     use brdf::{Lambertian, Phong, PhongNormalization, Rgb};
 
     crate::brdf_property_tests!(lambertian, Lambertian::new(Rgb::new(0.8, 0.5, 0.2)).unwrap());
-    crate::brdf_property_tests!(phong_energy, Phong::new(50.0, Rgb::ONE, PhongNormalization::Energy).unwrap());
+    crate::brdf_property_tests!(
+        phong_energy,
+        Phong::new(50.0, Rgb::ONE, PhongNormalization::Energy).unwrap()
+    );
     crate::brdf_property_tests!(
         modified_phong,
-        brdf::ModifiedPhong::new(Rgb::splat(0.5), Rgb::splat(0.5), 20.0, PhongNormalization::Energy).unwrap()
+        brdf::ModifiedPhong::new(
+            Rgb::splat(0.5),
+            Rgb::splat(0.5),
+            20.0,
+            PhongNormalization::Energy
+        )
+        .unwrap()
     );
 
     #[test]

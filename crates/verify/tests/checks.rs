@@ -38,8 +38,13 @@ fn correct_models() -> Vec<Box<dyn Brdf>> {
         Box::new(phong(10.0, PhongNormalization::Energy)),
         Box::new(phong(100.0, PhongNormalization::Lobe)),
         Box::new(
-            ModifiedPhong::new(Rgb::splat(0.4), Rgb::new(0.5, 0.5, 0.3), 30.0, PhongNormalization::Energy)
-                .unwrap(),
+            ModifiedPhong::new(
+                Rgb::splat(0.4),
+                Rgb::new(0.5, 0.5, 0.3),
+                30.0,
+                PhongNormalization::Energy,
+            )
+            .unwrap(),
         ),
     ]
 }
@@ -75,7 +80,8 @@ fn the_notes_cosine_folded_lambertian_is_not_reciprocal() {
 fn phong_with_n_plus_3_gains_energy_at_normal_incidence() {
     for n in [1.0, 10.0, 100.0] {
         let c = (n + 3.0) / (2.0 * PI);
-        let r = assert_fails(&phong(n, PhongNormalization::Constant(c)), CheckName::EnergyConservation);
+        let r =
+            assert_fails(&phong(n, PhongNormalization::Constant(c)), CheckName::EnergyConservation);
         let Figures::Energy(f) = &r.figures else { panic!() };
         // Closed form: ρ(0) = C·2π/(n+2) = (n+3)/(n+2), the maximum, at θo = 0.
         let expected = (n + 3.0) / (n + 2.0);
@@ -143,13 +149,22 @@ fn pdf_normalization_fails_on_a_scaled_pdf_and_passes_on_correct_models() {
 fn sampling_fails_on_a_two_percent_pdf_and_a_mismatched_sampler() {
     let r = assert_fails(&PdfShapeOff, CheckName::Sampling);
     assert!(r.summary.contains("p ="), "{}", r.summary);
-    let r = assert_fails(&ScaledPdf { inner: phong(10.0, PhongNormalization::Lobe), scale: 1.02 }, CheckName::Sampling);
+    let r = assert_fails(
+        &ScaledPdf { inner: phong(10.0, PhongNormalization::Lobe), scale: 1.02 },
+        CheckName::Sampling,
+    );
     assert!(r.summary.contains("integrates to"), "{}", r.summary);
-    assert_fails(&SamplerMismatch { inner: phong(20.0, PhongNormalization::Lobe) }, CheckName::Sampling);
+    assert_fails(
+        &SamplerMismatch { inner: phong(20.0, PhongNormalization::Lobe) },
+        CheckName::Sampling,
+    );
     // The shape error is invisible to the other sampling checks: only χ² sees it.
     assert_passes(&PdfShapeOff, CheckName::SampleWeight);
     assert_passes(&PdfShapeOff, CheckName::PdfNormalization);
-    assert_passes(&SamplerMismatch { inner: phong(20.0, PhongNormalization::Lobe) }, CheckName::SampleWeight);
+    assert_passes(
+        &SamplerMismatch { inner: phong(20.0, PhongNormalization::Lobe) },
+        CheckName::SampleWeight,
+    );
 }
 
 #[test]
@@ -161,9 +176,15 @@ fn sampling_passes_on_correct_models() {
 
 #[test]
 fn sample_weight_fails_on_a_weight_without_cosine_and_a_pdf_mismatch() {
-    let r = assert_fails(&WeightWithoutCosine { inner: phong(10.0, PhongNormalization::Lobe) }, CheckName::SampleWeight);
+    let r = assert_fails(
+        &WeightWithoutCosine { inner: phong(10.0, PhongNormalization::Lobe) },
+        CheckName::SampleWeight,
+    );
     assert!(r.summary.contains("weight"), "{}", r.summary);
-    let r = assert_fails(&ScaledPdf { inner: phong(10.0, PhongNormalization::Lobe), scale: 1.02 }, CheckName::SampleWeight);
+    let r = assert_fails(
+        &ScaledPdf { inner: phong(10.0, PhongNormalization::Lobe), scale: 1.02 },
+        CheckName::SampleWeight,
+    );
     assert!(r.summary.contains("pdf"), "{}", r.summary);
     for m in correct_models() {
         assert_passes(m.as_ref(), CheckName::SampleWeight);
@@ -172,7 +193,10 @@ fn sample_weight_fails_on_a_weight_without_cosine_and_a_pdf_mismatch() {
 
 #[test]
 fn pdf_support_fails_where_the_sampler_cannot_go() {
-    let r = assert_fails(&LobeOnlySampling { lobe: phong(10.0, PhongNormalization::Lobe) }, CheckName::PdfSupport);
+    let r = assert_fails(
+        &LobeOnlySampling { lobe: phong(10.0, PhongNormalization::Lobe) },
+        CheckName::PdfSupport,
+    );
     let Figures::PdfSupport(f) = &r.figures else { panic!() };
     assert!(f.zero_pdf_pairs > 0 && f.worst_pdf == Some(0.0), "{}", r.summary);
     for m in correct_models() {

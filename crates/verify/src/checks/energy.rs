@@ -80,7 +80,10 @@ pub fn check(model: &dyn Brdf, config: &CheckConfig) -> CheckReport {
             let passed = max + m.at.error_estimate <= 1.0 + tol;
             let (t, p) = (m.at.theta_o.to_degrees(), m.at.phi_o.to_degrees());
             let summary = if passed {
-                format!("max albedo {max:.10} at θo = {t:.4}°, φo = {p:.2}° (± {:.1e})", m.at.error_estimate)
+                format!(
+                    "max albedo {max:.10} at θo = {t:.4}°, φo = {p:.2}° (± {:.1e})",
+                    m.at.error_estimate
+                )
             } else {
                 format!(
                     "gains energy: max albedo {max:.10} > 1 at θo = {t:.4}°, φo = {p:.2}° (± {:.1e})",

@@ -54,7 +54,9 @@ pub struct CheckConfig {
 impl Default for CheckConfig {
     fn default() -> Self {
         CheckConfig {
-            integration: IntegrationConfig::default(),
+            // The energy tolerance is 1e-6: 1e-10 leaves four orders of magnitude for the
+            // integration error, and keeps tables (kinks everywhere) affordable.
+            integration: IntegrationConfig::default().with_rel_tol(1e-10),
             seed: 1,
             random_pairs: 20_000,
             positivity_tolerance: 1e-12,

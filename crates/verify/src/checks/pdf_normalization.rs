@@ -55,8 +55,7 @@ pub fn check(model: &dyn Brdf, config: &CheckConfig) -> CheckReport {
     let wos = config.outgoing_directions(model);
     let k = wos.len() as f64;
     let alpha1 = 1.0 - (1.0 - config.significance).powf(1.0 / k);
-    let critical =
-        Normal::standard().inverse_cdf(1.0 - 0.5 * alpha1);
+    let critical = Normal::standard().inverse_cdf(1.0 - 0.5 * alpha1);
     let draws = config.failure_draws;
     let mut points = Vec::new();
     let mut non_finite = None;

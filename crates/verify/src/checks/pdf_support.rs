@@ -32,16 +32,15 @@ pub struct PdfSupportFigures {
 
 /// Runs the check.
 pub fn check(model: &dyn Brdf, config: &CheckConfig) -> CheckReport {
-    let (bad, evaluated) = scan_pairs(model, config.random_pairs, config.seed ^ 0x50e7, |wi, wo| {
-        let f_cos = model.eval_cos(wi, wo).max_channel();
-        let pdf = model.pdf(wi, wo);
-        let violation = !pdf.is_finite() || pdf < 0.0 || (f_cos > 0.0 && pdf == 0.0);
-        violation.then_some((wi, wo, f_cos, pdf))
-    });
-    let non_finite = bad
-        .iter()
-        .find(|b| !b.3.is_finite())
-        .map(|b| NonFiniteValue::new("pdf", b.0, b.1, b.3));
+    let (bad, evaluated) =
+        scan_pairs(model, config.random_pairs, config.seed ^ 0x50e7, |wi, wo| {
+            let f_cos = model.eval_cos(wi, wo).max_channel();
+            let pdf = model.pdf(wi, wo);
+            let violation = !pdf.is_finite() || pdf < 0.0 || (f_cos > 0.0 && pdf == 0.0);
+            violation.then_some((wi, wo, f_cos, pdf))
+        });
+    let non_finite =
+        bad.iter().find(|b| !b.3.is_finite()).map(|b| NonFiniteValue::new("pdf", b.0, b.1, b.3));
     let zero = bad.iter().filter(|b| b.3 == 0.0).count();
     let negative = bad.iter().filter(|b| b.3 < 0.0).count();
     let worst = bad.iter().max_by(|a, b| {
@@ -52,7 +51,11 @@ pub fn check(model: &dyn Brdf, config: &CheckConfig) -> CheckReport {
     let summary = match (&non_finite, worst) {
         (Some(nf), _) => format!("non-finite pdf: {nf}"),
         (None, Some(w)) if negative > 0 && w.3 < 0.0 => {
-            format!("pdf < 0 at {negative} pairs, e.g. pdf = {:.4e} at {}", w.3, Pair::new(w.0, w.1))
+            format!(
+                "pdf < 0 at {negative} pairs, e.g. pdf = {:.4e} at {}",
+                w.3,
+                Pair::new(w.0, w.1)
+            )
         }
         (None, Some(w)) => format!(
             "pdf = 0 where f·cos θi > 0 at {zero} of {evaluated} pairs, e.g. f·cos θi = {:.4e} at {}",

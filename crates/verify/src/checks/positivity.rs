@@ -71,9 +71,8 @@ pub fn check(model: &dyn Brdf, config: &CheckConfig) -> CheckReport {
     let (min, channel, wi, wo) = match worst {
         Some(w) => {
             // Refine around the worst pair: maximize −min_channel f.
-            let ((wi, wo), neg) = refine_pair((w.wi, w.wo), -w.min, 0.02, |a, b| {
-                -model.eval(a, b).min_channel()
-            });
+            let ((wi, wo), neg) =
+                refine_pair((w.wi, w.wo), -w.min, 0.02, |a, b| -model.eval(a, b).min_channel());
             let f = model.eval(wi, wo);
             let channel = (0..3).min_by(|&i, &j| f[i].total_cmp(&f[j])).unwrap_or(0);
             (-neg, channel, wi, wo)

@@ -62,7 +62,16 @@ pub fn check(model: &dyn Brdf, config: &CheckConfig) -> CheckReport {
         let (wi, wo, v) = if fab.is_finite() { (b, a, fba) } else { (a, b, fab) };
         let value = v.0.into_iter().find(|x| !x.is_finite()).unwrap_or(f64::NAN);
         let nf = NonFiniteValue::new("eval", wi, wo, value);
-        return mk(false, format!("non-finite value: {nf}"), f64::NAN, nf.at, fab, fba, 0.0, Some(nf));
+        return mk(
+            false,
+            format!("non-finite value: {nf}"),
+            f64::NAN,
+            nf.at,
+            fab,
+            fba,
+            0.0,
+            Some(nf),
+        );
     }
     let max_abs = seen.iter().fold(0.0f64, |m, s| {
         m.max(s.2.0.iter().chain(s.3.0.iter()).fold(0.0f64, |x, v| x.max(v.abs())))
@@ -73,10 +82,21 @@ pub fn check(model: &dyn Brdf, config: &CheckConfig) -> CheckReport {
         .map(|&(a, b, fab, fba)| (a, b, difference(fab, fba, floor)))
         .max_by(|x, y| x.2.total_cmp(&y.2));
     let Some((a0, b0, d0)) = worst else {
-        return mk(true, "no pairs".into(), 0.0, Pair::new(DVec3::Z, DVec3::Z), Rgb::ZERO, Rgb::ZERO, floor, None);
+        return mk(
+            true,
+            "no pairs".into(),
+            0.0,
+            Pair::new(DVec3::Z, DVec3::Z),
+            Rgb::ZERO,
+            Rgb::ZERO,
+            floor,
+            None,
+        );
     };
     let ((a, b), d) = if d0 > 0.0 {
-        refine_pair((a0, b0), d0, 0.02, |a, b| difference(model.eval(a, b), model.eval(b, a), floor))
+        refine_pair((a0, b0), d0, 0.02, |a, b| {
+            difference(model.eval(a, b), model.eval(b, a), floor)
+        })
     } else {
         ((a0, b0), d0)
     };
@@ -86,7 +106,13 @@ pub fn check(model: &dyn Brdf, config: &CheckConfig) -> CheckReport {
     let summary = if passed {
         format!("max |f(a,b) − f(b,a)|/f = {d:.3e} over {evaluated} pairs")
     } else {
-        format!("not reciprocal: relative difference {d:.6e} at a = {}, b = {}: f(a,b) = {}, f(b,a) = {}", at.wi, at.wo, rgb_text(fab), rgb_text(fba))
+        format!(
+            "not reciprocal: relative difference {d:.6e} at a = {}, b = {}: f(a,b) = {}, f(b,a) = {}",
+            at.wi,
+            at.wo,
+            rgb_text(fab),
+            rgb_text(fba)
+        )
     };
     mk(passed, summary, d, at, fab, fba, floor, None)
 }

@@ -59,7 +59,8 @@ struct Draw {
 
 fn examine(model: &dyn Brdf, wo: DVec3, u: DVec2) -> Option<Draw> {
     let s = model.sample(wo, u)?;
-    let mut d = Draw { wo, u, wi: s.wi, weight_err: 0.0, pdf_err: 0.0, invalid: None, non_finite: None };
+    let mut d =
+        Draw { wo, u, wi: s.wi, weight_err: 0.0, pdf_err: 0.0, invalid: None, non_finite: None };
     if !s.wi.is_finite() || !s.pdf.is_finite() || !s.weight.is_finite() {
         let v = if !s.pdf.is_finite() { s.pdf } else { f64::NAN };
         d.non_finite = Some(NonFiniteValue::new("sample", s.wi, wo, v));
@@ -76,7 +77,12 @@ fn examine(model: &dyn Brdf, wo: DVec3, u: DVec2) -> Option<Draw> {
     let pdf = model.pdf(s.wi, wo);
     let f_cos = model.eval_cos(s.wi, wo);
     if !pdf.is_finite() || !f_cos.is_finite() {
-        d.non_finite = Some(NonFiniteValue::new(if pdf.is_finite() { "eval" } else { "pdf" }, s.wi, wo, if pdf.is_finite() { f64::NAN } else { pdf }));
+        d.non_finite = Some(NonFiniteValue::new(
+            if pdf.is_finite() { "eval" } else { "pdf" },
+            s.wi,
+            wo,
+            if pdf.is_finite() { f64::NAN } else { pdf },
+        ));
         d.invalid = Some("non-finite eval or pdf at the drawn direction".into());
         return Some(d);
     }
@@ -100,7 +106,8 @@ pub fn check(model: &dyn Brdf, config: &CheckConfig) -> CheckReport {
         .par_iter()
         .enumerate()
         .map(|(k, &wo)| {
-            let mut rng = rand_pcg::Pcg64::seed_from_u64(config.seed.wrapping_add(k as u64 * 0x9E37_79B9));
+            let mut rng =
+                rand_pcg::Pcg64::seed_from_u64(config.seed.wrapping_add(k as u64 * 0x9E37_79B9));
             let mut us: Vec<DVec2> =
                 edges.iter().flat_map(|&a| edges.iter().map(move |&b| DVec2::new(a, b))).collect();
             us.extend((0..n).map(|_| DVec2::new(rng.random(), rng.random())));
@@ -121,7 +128,9 @@ pub fn check(model: &dyn Brdf, config: &CheckConfig) -> CheckReport {
     let worst = all
         .iter()
         .max_by(|a, b| {
-            let key = |d: &Draw| if d.invalid.is_some() { f64::INFINITY } else { d.weight_err.max(d.pdf_err) };
+            let key = |d: &Draw| {
+                if d.invalid.is_some() { f64::INFINITY } else { d.weight_err.max(d.pdf_err) }
+            };
             key(a).total_cmp(&key(b))
         })
         .filter(|d| d.invalid.is_some() || d.weight_err > tol || d.pdf_err > tol)
@@ -142,7 +151,9 @@ pub fn check(model: &dyn Brdf, config: &CheckConfig) -> CheckReport {
         None => format!(
             "{draws_made} draws: weight error ≤ {max_w:.2e}, pdf error ≤ {max_p:.2e} ({failed} failed draws)"
         ),
-        Some(w) => format!("{}: wo {}, u = ({:.6}, {:.6}) → wi {}", w.problem, w.wo, w.u[0], w.u[1], w.wi),
+        Some(w) => {
+            format!("{}: wo {}, u = ({:.6}, {:.6}) → wi {}", w.problem, w.wo, w.u[0], w.u[1], w.wi)
+        }
     };
     CheckReport {
         name: CheckName::SampleWeight,

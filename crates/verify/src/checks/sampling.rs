@@ -42,7 +42,9 @@ pub fn check(model: &dyn Brdf, config: &CheckConfig) -> CheckReport {
         .outgoing_directions(model)
         .into_iter()
         .enumerate()
-        .map(|(i, wo)| chi2_test(model, wo, &Chi2Config { seed: c.seed.wrapping_add(i as u64), ..c }))
+        .map(|(i, wo)| {
+            chi2_test(model, wo, &Chi2Config { seed: c.seed.wrapping_add(i as u64), ..c })
+        })
         .collect();
     let passed = tests.iter().all(|t| t.passed);
     let worst = tests.iter().min_by(|a, b| a.p_value.total_cmp(&b.p_value));

@@ -64,8 +64,8 @@ pub(crate) fn scan_pairs<T: Send>(
         .map(|_| (random_hemisphere(&mut rng), random_hemisphere(&mut rng)))
         .collect();
     found.extend(randoms.par_iter().filter_map(|&(wi, wo)| visit(wi, wo)).collect::<Vec<_>>());
-    let evaluated = wos.iter().map(|&wo| incident_set(model, wo, &base).len()).sum::<usize>()
-        + random_pairs;
+    let evaluated =
+        wos.iter().map(|&wo| incident_set(model, wo, &base).len()).sum::<usize>() + random_pairs;
     (found, evaluated)
 }
 
@@ -92,11 +92,8 @@ pub(crate) fn refine_pair(
         let mut moved = false;
         for k in 0..16 {
             let psi = (k % 8) as f64 * PI / 4.0;
-            let cand = if k < 8 {
-                (tilt(best.0, psi, h), best.1)
-            } else {
-                (best.0, tilt(best.1, psi, h))
-            };
+            let cand =
+                if k < 8 { (tilt(best.0, psi, h), best.1) } else { (best.0, tilt(best.1, psi, h)) };
             if cand.0.z <= 0.0 || cand.1.z <= 0.0 {
                 continue;
             }

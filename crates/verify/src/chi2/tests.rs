@@ -32,8 +32,13 @@ fn correct_samplers_pass_at_ten_million_samples() {
         (Box::new(Phong::new(20.0, Rgb::ONE, PhongNormalization::Lobe).unwrap()), 1.2),
         (
             Box::new(
-                ModifiedPhong::new(Rgb::splat(0.3), Rgb::splat(0.6), 5.0, PhongNormalization::Energy)
-                    .unwrap(),
+                ModifiedPhong::new(
+                    Rgb::splat(0.3),
+                    Rgb::splat(0.6),
+                    5.0,
+                    PhongNormalization::Energy,
+                )
+                .unwrap(),
             ),
             0.8,
         ),

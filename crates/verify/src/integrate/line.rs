@@ -70,6 +70,20 @@ pub fn integrate_line<F: Fn(f64) -> f64>(
     rule: Rule,
     depth: u32,
 ) -> LineEstimate {
+    integrate_line_until(f, a, b, tol, rule, depth, &|| false)
+}
+
+/// [`integrate_line`] that also stops bisecting (marking the result exhausted) once `stop()`
+/// says the evaluation budget is spent.
+pub(crate) fn integrate_line_until<F: Fn(f64) -> f64>(
+    f: &F,
+    a: f64,
+    b: f64,
+    tol: f64,
+    rule: Rule,
+    depth: u32,
+    stop: &dyn Fn() -> bool,
+) -> LineEstimate {
     if b <= a {
         return LineEstimate::default();
     }
@@ -84,11 +98,11 @@ pub fn integrate_line<F: Fn(f64) -> f64>(
     if out.error_estimate <= tol || !(a < m && m < b) {
         return here;
     }
-    if depth == 0 {
+    if depth == 0 || stop() {
         return LineEstimate { exhausted: true, ..here };
     }
-    let left = integrate_line(f, a, m, 0.5 * tol, rule, depth - 1);
-    let right = integrate_line(f, m, b, 0.5 * tol, rule, depth - 1);
+    let left = integrate_line_until(f, a, m, 0.5 * tol, rule, depth - 1, stop);
+    let right = integrate_line_until(f, m, b, 0.5 * tol, rule, depth - 1, stop);
     let halves = left.add(right);
     LineEstimate { evaluations: halves.evaluations + here.evaluations, ..halves }
 }
@@ -101,6 +115,18 @@ pub fn integrate_panels<F: Fn(f64) -> f64>(
     rule: Rule,
     depth: u32,
 ) -> LineEstimate {
+    integrate_panels_until(f, breaks, tol, rule, depth, &|| false)
+}
+
+/// [`integrate_panels`] with an evaluation budget (see [`integrate_line_until`]).
+pub(crate) fn integrate_panels_until<F: Fn(f64) -> f64>(
+    f: &F,
+    breaks: &[f64],
+    tol: f64,
+    rule: Rule,
+    depth: u32,
+    stop: &dyn Fn() -> bool,
+) -> LineEstimate {
     let (Some(first), Some(last)) = (breaks.first(), breaks.last()) else {
         return LineEstimate::default();
     };
@@ -109,7 +135,7 @@ pub fn integrate_panels<F: Fn(f64) -> f64>(
         return LineEstimate::default();
     }
     breaks.windows(2).fold(LineEstimate::default(), |acc, w| {
-        acc.add(integrate_line(f, w[0], w[1], tol * (w[1] - w[0]) / total, rule, depth))
+        acc.add(integrate_line_until(f, w[0], w[1], tol * (w[1] - w[0]) / total, rule, depth, stop))
     })
 }
 
@@ -121,12 +147,7 @@ pub fn integrate_panels<F: Fn(f64) -> f64>(
 /// that no sub-panel contains the switch (the bracket itself, a few ulps wide, is left out). A
 /// support sliver narrower than the probe spacing is not found: the adaptive bisection then
 /// handles it.
-pub fn support_panels<F: Fn(f64) -> f64>(
-    f: &F,
-    a: f64,
-    b: f64,
-    probes: usize,
-) -> Vec<(f64, f64)> {
+pub fn support_panels<F: Fn(f64) -> f64>(f: &F, a: f64, b: f64, probes: usize) -> Vec<(f64, f64)> {
     if b <= a || probes == 0 {
         return vec![(a, b)];
     }

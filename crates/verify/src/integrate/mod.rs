@@ -31,8 +31,9 @@ mod peak;
 mod sphere;
 mod trap;
 
+pub(crate) use line::integrate_line_until;
 pub use line::{LineEstimate, Rule, integrate_line, integrate_panels, support_panels};
-use line::inside;
+use line::{inside, integrate_panels_until};
 pub use trap::NonFinite;
 
 use brdf::LobeHint;
@@ -80,6 +81,10 @@ pub struct IntegrationConfig {
     pub discover_peak: bool,
     /// Integrate the outer panels in parallel (rayon).
     pub parallel: bool,
+    /// The most integrand evaluations one pass may spend before it stops bisecting (the
+    /// result is then marked `exhausted` and its error estimate says how good it is): kinks
+    /// that no panel follows, as in interpolated tables, would otherwise cost without bound.
+    pub max_evaluations: u64,
 }
 
 impl Default for IntegrationConfig {
@@ -92,6 +97,7 @@ impl Default for IntegrationConfig {
             max_depth: 12,
             discover_peak: true,
             parallel: true,
+            max_evaluations: 2_000_000,
         }
     }
 }
@@ -210,11 +216,8 @@ where
 }
 
 /// 3-point Gauss–Legendre nodes and weights on [−1, 1].
-const GAUSS3: [(f64, f64); 3] = [
-    (-0.774_596_669_241_483_4, 5.0 / 9.0),
-    (0.0, 8.0 / 9.0),
-    (0.774_596_669_241_483_4, 5.0 / 9.0),
-];
+const GAUSS3: [(f64, f64); 3] =
+    [(-0.774_596_669_241_483_4, 5.0 / 9.0), (0.0, 8.0 / 9.0), (0.774_596_669_241_483_4, 5.0 / 9.0)];
 
 /// A coarse estimate of ∫|g| over the φ panels `pb` at one α (3 Gauss points per panel).
 #[inline]
@@ -303,8 +306,10 @@ fn nested<F: Fn(DVec3) -> f64 + Sync + ?Sized>(
     // The inner integrals are ten times tighter than the outer targets: their errors vary from
     // one α to the next, and the outer rule must not chase that noise.
     let inner_floor = 0.05 * target / total_alpha;
+    let panel_budget = (config.max_evaluations / panels.len().max(1) as u64).max(1000);
     let one = |p: &OuterPanel| -> Result<Pass, NonFinite> {
         let trap = Trap::new(g);
+        let stop = || trap.evaluations() > panel_budget;
         let inner_exhausted = std::cell::Cell::new(false);
         let outer = |alpha: f64| {
             let (sa, ca) = inside(alpha, p.a0, p.a1).sin_cos();
@@ -316,13 +321,21 @@ fn nested<F: Fn(DVec3) -> f64 + Sync + ?Sized>(
                 let mut sum = LineEstimate::default();
                 for w in pb.windows(2) {
                     for (a, b) in support_panels(&at, w[0], w[1], SUPPORT_PROBES) {
-                        let r = integrate_line(&at, a, b, tol * (b - a) / arc, rule, config.max_depth);
+                        let r = integrate_line_until(
+                            &at,
+                            a,
+                            b,
+                            tol * (b - a) / arc,
+                            rule,
+                            config.max_depth,
+                            &stop,
+                        );
                         sum = sum.add(r);
                     }
                 }
                 sum
             } else {
-                integrate_panels(&at, &pb, tol, rule, config.max_depth)
+                integrate_panels_until(&at, &pb, tol, rule, config.max_depth, &stop)
             };
             if inner.exhausted {
                 inner_exhausted.set(true);
@@ -338,7 +351,7 @@ fn nested<F: Fn(DVec3) -> f64 + Sync + ?Sized>(
             let (s, ds) = (t * t * (3.0 - 2.0 * t), 6.0 * t * (1.0 - t));
             outer(p.a0 + len * s) * len * ds
         };
-        let r = integrate_line(&mapped, 0.0, 1.0, tol, rule, config.max_depth);
+        let r = integrate_line_until(&mapped, 0.0, 1.0, tol, rule, config.max_depth, &stop);
         if let Some(bad) = trap.tripped() {
             return Err(bad);
         }

@@ -21,10 +21,22 @@ fn phong_lobes_match_the_closed_form_up_to_n_1e4() {
             };
             let hint = Some(LobeHint::cosine_power(r, n));
             for h in [hint, None] {
-                let out = integrate(&g, Domain::Sphere, h, &config()).unwrap();
+                // Without a hint, the indicator n = 0 has its edge across every panel: the
+                // default evaluation budget stops the bisection at ~1e-8 (and says so in the
+                // error estimate); a larger budget reaches 1e-10.
+                let cfg = if h.is_none() && n == 0.0 {
+                    IntegrationConfig { max_evaluations: 50_000_000, ..config() }
+                } else {
+                    config()
+                };
+                let out = integrate(&g, Domain::Sphere, h, &cfg).unwrap();
                 let exact = TAU / (n + 1.0);
                 let rel = (out.value / exact - 1.0).abs();
-                assert!(rel < 1e-10, "n={n} θr={theta_r} hint={}: {out:?} rel {rel:e}", h.is_some());
+                assert!(
+                    rel < 1e-10,
+                    "n={n} θr={theta_r} hint={}: {out:?} rel {rel:e}",
+                    h.is_some()
+                );
                 // Without a hint, the indicator n = 0 has interior singularities of the outer
                 // integrand (where its edge is tangent to the α circles): the value is right,
                 // the rule's own estimate stays pessimistic.

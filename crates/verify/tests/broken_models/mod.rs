@@ -62,6 +62,7 @@ impl Brdf for NegativeLobe {
 
 /// A Lambertian that returns NaN in a small cone of incident directions.
 pub struct NanCone {
+    /// The cone's axis (its half-angle is acos 0.999 ≈ 2.6°).
     pub axis: DVec3,
 }
 
@@ -94,7 +95,9 @@ impl Brdf for NanCone {
 /// Phong whose `pdf` is the true density times `scale` (sampling and weights untouched, so
 /// `sample.pdf` and `pdf()` disagree too).
 pub struct ScaledPdf {
+    /// The model.
     pub inner: Phong,
+    /// The factor on its pdf.
     pub scale: f64,
 }
 
@@ -152,6 +155,7 @@ impl Brdf for PdfShapeOff {
 /// Phong n whose sampler draws the lobe of exponent 1.5 n while pdf and weights are those of
 /// n: weights consistent with pdf, sampler not.
 pub struct SamplerMismatch {
+    /// The model.
     pub inner: Phong,
 }
 
@@ -181,6 +185,7 @@ impl Brdf for SamplerMismatch {
 
 /// Phong whose sample weight forgets the cosine (weight = f/pdf).
 pub struct WeightWithoutCosine {
+    /// The model.
     pub inner: Phong,
 }
 
@@ -209,6 +214,7 @@ impl Brdf for WeightWithoutCosine {
 /// A diffuse + Phong model sampled (and given a pdf) by the Phong lobe only: the diffuse part
 /// outside the lobe has f > 0 and pdf = 0.
 pub struct LobeOnlySampling {
+    /// The specular lobe.
     pub lobe: Phong,
 }
 
