@@ -3,8 +3,12 @@
 mod albedo;
 pub mod args;
 mod chi2;
+mod converge;
 mod eval;
 mod normalize;
+mod progress;
+mod render;
+mod reproduce;
 mod sample;
 mod tabulate;
 mod verify;
@@ -33,6 +37,9 @@ enum Command {
     Normalize(normalize::NormalizeArgs),
     Albedo(albedo::AlbedoArgs),
     Chi2(chi2::Chi2Args),
+    Render(render::RenderArgs),
+    Converge(converge::ConvergeArgs),
+    Reproduce(reproduce::ReproduceArgs),
 }
 
 /// Runs one command line.
@@ -45,6 +52,9 @@ pub fn run(cli: Cli) -> Result<ExitCode, CliError> {
         Command::Normalize(a) => normalize::run(a),
         Command::Albedo(a) => albedo::run(a),
         Command::Chi2(a) => chi2::run(a),
+        Command::Render(a) => render::run(a),
+        Command::Converge(a) => converge::run(a),
+        Command::Reproduce(a) => reproduce::run(a),
     }
 }
 
@@ -63,7 +73,10 @@ pub enum CliError {
     /// A model could not be built or loaded: exit code 2.
     #[error(transparent)]
     Brdf(#[from] brdf::BrdfError),
-    /// A plot or picture could not be written: exit code 2.
+    /// A scene, an estimator or a study/render setting is invalid: exit code 2.
+    #[error(transparent)]
+    Occlusion(#[from] occlusion::OcclusionError),
+    /// A plot could not be drawn or written: exit code 2.
     #[error(transparent)]
     Plot(#[from] crate::plot::PlotError),
     /// The computation could not reach a verdict (e.g. a model returned NaN where a number

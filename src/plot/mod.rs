@@ -6,9 +6,11 @@
 //! of any backend, and [`render`] picks the backend from the file name.
 
 mod heatmap;
+mod image_grid;
 mod line_chart;
 
 pub use heatmap::{ColourMap, heatmap};
+pub use image_grid::{GridImage, ImageGrid};
 pub use line_chart::{LineChart, Scale, Series};
 
 use std::path::Path;
@@ -112,6 +114,14 @@ pub fn render(path: &Path, size: (u32, u32), figure: &impl Figure) -> Result<(),
             brdf::io::write_atomic(path, |w| w.write_all(svg.as_bytes()))?;
             Ok(())
         }
+    }
+}
+
+/// The file name `stem-SUFFIX.ext` for `name` (how a figure's companion plots are named).
+pub fn sibling_name(name: &str, suffix: &str) -> String {
+    match name.rsplit_once('.') {
+        Some((stem, ext)) => format!("{stem}-{suffix}.{ext}"),
+        None => format!("{name}-{suffix}"),
     }
 }
 
