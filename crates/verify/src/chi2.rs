@@ -10,7 +10,10 @@
 //!   N grows. Mitsuba's fixed 4×4 trapezoid points per cell reject correct Beckmann and GGX
 //!   samplers at 10⁷ samples (measured for this project); a relative error δ per cell adds
 //!   about δ²·N to the statistic, which this tolerance keeps far below its spread √(2·dof).
-//!   The failure bin's expectation is N·(1 − ∫_{S²} pdf) from the integration engine.
+//!   The failure bin's expectation is N·(1 − ∫_{S²} pdf) from the integration engine; when the
+//!   engine's error on ∫ pdf is not below a tenth of that bin's √E (pdfs with jumps across its
+//!   panels, such as a table's), the test is conditional on the number of successful draws
+//!   (cells only, expected counts scaled to it) and says so (`conditional`).
 //! - **Pooling.** Bins with expected count < 5 are pooled (smallest first) into one bin.
 //! - **Verdict.** p = P(χ²_dof > statistic) from the chi-square survival function (statrs);
 //!   the test passes when p ≥ the Šidák-corrected level 1 − (1 − α)^{1/k} for k tests. Samples
@@ -26,7 +29,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 use statrs::distribution::{ChiSquared, ContinuousCDF};
 
-use crate::integrate::{Domain, IntegrationConfig, Rule, integrate, integrate_line_until};
+use crate::integrate::{Domain, IntegrationConfig, Rule, integrate_line_until, integrate_robust};
 use crate::report::Direction;
 
 /// Parameters of one chi-square test.
@@ -83,6 +86,11 @@ pub struct Chi2Outcome {
     pub reason: Option<String>,
     /// ∫ pdf over the sphere (integration engine).
     pub pdf_integral: f64,
+    /// Its error estimate.
+    pub pdf_integral_error: f64,
+    /// True when ∫ pdf was not known accurately enough for the failure bin: the test was then
+    /// made conditional on the number of successful draws (see the module documentation).
+    pub conditional: bool,
     /// Bins used after pooling.
     pub bins: usize,
     /// Cells pooled together because their expected count was below 5.
@@ -208,9 +216,23 @@ pub fn chi2_test(model: &dyn Brdf, wo: DVec3, c: &Chi2Config) -> Chi2Outcome {
     let threshold = 1.0 - (1.0 - c.significance).powf(1.0 / c.tests.max(1) as f64);
     let engine = IntegrationConfig::default().with_rel_tol(1e-10);
     let (pdf_integral, pdf_error) =
-        integrate(&|w: DVec3| model.pdf(w, wo), Domain::Sphere, model.lobe(wo), &engine)
+        integrate_robust(&|w: DVec3| model.pdf(w, wo), Domain::Sphere, model.lobe(wo), &engine)
             .map(|r| (r.value, r.error_estimate))
             .unwrap_or((f64::NAN, 0.0));
+    // The failure bin needs N·(1 − ∫ pdf) to within a small fraction of its √E. When the engine
+    // cannot promise that (a pdf with jumps across its panels, as a table's), the test is made
+    // conditional on the number of successful draws: the cell counts are then multinomial with
+    // probabilities p_cell/Σp, and the failure probability is left to `pdf_normalization`.
+    let e_fail = n * (1.0 - pdf_integral).max(0.0);
+    let conditional = pdf_error.is_nan() || n * pdf_error > 0.1 * e_fail.max(1.0).sqrt();
+    let mut expected = expected;
+    if conditional {
+        let total: f64 = expected.iter().sum();
+        if total > 0.0 {
+            let scale = (n - hist[cells] as f64) / total;
+            expected.iter_mut().for_each(|e| *e *= scale);
+        }
+    }
     let mut out = Chi2Outcome {
         wo: wo.into(),
         samples: c.samples,
@@ -222,6 +244,8 @@ pub fn chi2_test(model: &dyn Brdf, wo: DVec3, c: &Chi2Config) -> Chi2Outcome {
         passed: false,
         reason: None,
         pdf_integral,
+        pdf_integral_error: pdf_error,
+        conditional,
         bins: 0,
         pooled_cells: 0,
         rows: c.rows,
@@ -253,11 +277,12 @@ pub fn chi2_test(model: &dyn Brdf, wo: DVec3, c: &Chi2Config) -> Chi2Outcome {
         }
         bins.push((e, o));
     }
-    let e_fail = n * (1.0 - pdf_integral).max(0.0);
-    if e_fail <= 1e-9 && hist[cells] > 0 {
-        impossible += hist[cells];
-    } else if e_fail > 1e-9 {
-        bins.push((e_fail, hist[cells] as f64));
+    if !conditional {
+        if e_fail <= 1e-9 && hist[cells] > 0 {
+            impossible += hist[cells];
+        } else if e_fail > 1e-9 {
+            bins.push((e_fail, hist[cells] as f64));
+        }
     }
     if impossible > 0 {
         out.reason = Some(format!("{impossible} draws landed where the pdf integrates to zero"));

@@ -203,3 +203,27 @@ fn pdf_support_fails_where_the_sampler_cannot_go() {
         assert_passes(m.as_ref(), CheckName::PdfSupport);
     }
 }
+
+/// The project's example table (data/models/phong10-table.ron, Phong n = 10 tabulated at
+/// 16×16×32): its sampler passes the chi-square test, its weights and support are consistent.
+/// (Its energy check is run by `brdfkit verify` and reported in the README; with kinks along
+/// every grid line it takes seconds, too long for a unit test.)
+#[test]
+fn the_example_table_passes_the_sampling_checks() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/models/phong10-table.ron");
+    let table = brdf::spec::load_model(path).unwrap();
+    let c = verify::chi2::Chi2Config { samples: 1_000_000, tests: 2, ..Default::default() };
+    for theta in [20f64, 70.0] {
+        let wo = brdf::geometry::spherical_direction(theta.to_radians(), 0.3);
+        let r = verify::chi2::chi2_test(table.as_ref(), wo, &c);
+        assert!(r.passed, "θo = {theta}: {r:?}");
+    }
+    for name in [
+        CheckName::SampleWeight,
+        CheckName::PdfSupport,
+        CheckName::Reciprocity,
+        CheckName::Positivity,
+    ] {
+        assert_passes(table.as_ref(), name);
+    }
+}

@@ -13,7 +13,7 @@ use serde::Serialize;
 use statrs::distribution::{ContinuousCDF, Normal};
 
 use super::CheckConfig;
-use crate::integrate::{Domain, integrate};
+use crate::integrate::{Domain, integrate_robust};
 use crate::report::{CheckName, CheckReport, Direction, Figures, NonFiniteValue};
 
 /// One outgoing direction of `pdf_normalization`.
@@ -61,7 +61,7 @@ pub fn check(model: &dyn Brdf, config: &CheckConfig) -> CheckReport {
     let mut non_finite = None;
     for (i, &wo) in wos.iter().enumerate() {
         let g = |wi: DVec3| model.pdf(wi, wo);
-        let r = match integrate(&g, Domain::Sphere, model.lobe(wo), &config.integration) {
+        let r = match integrate_robust(&g, Domain::Sphere, model.lobe(wo), &config.integration) {
             Ok(r) => r,
             Err(e) => {
                 non_finite = Some(NonFiniteValue::new("pdf", e.direction, wo, e.value));

@@ -215,6 +215,32 @@ where
     })
 }
 
+/// [`integrate`], and when that did not converge, again in the local frame without a hint or
+/// a peak scan (axis = normal); the result with the smaller error estimate is returned (the
+/// evaluations of both are counted).
+///
+/// Tables and other piecewise models have their kinks and jumps along lines of constant θ and
+/// φ of the local frame, which a lobe frame crosses everywhere.
+pub fn integrate_robust<F>(
+    g: &F,
+    domain: Domain,
+    hint: Option<LobeHint>,
+    config: &IntegrationConfig,
+) -> Result<Integral, NonFinite>
+where
+    F: Fn(DVec3) -> f64 + Sync + ?Sized,
+{
+    let first = integrate(g, domain, hint, config)?;
+    if first.converged {
+        return Ok(first);
+    }
+    let local = IntegrationConfig { discover_peak: false, ..*config };
+    let second = integrate(g, domain, None, &local)?;
+    let evaluations = first.evaluations + second.evaluations;
+    let best = if second.error_estimate < first.error_estimate { second } else { first };
+    Ok(Integral { evaluations, ..best })
+}
+
 /// 3-point Gauss–Legendre nodes and weights on [−1, 1].
 const GAUSS3: [(f64, f64); 3] =
     [(-0.774_596_669_241_483_4, 5.0 / 9.0), (0.0, 8.0 / 9.0), (0.774_596_669_241_483_4, 5.0 / 9.0)];
