@@ -5,9 +5,11 @@
 //! A figure is anything that implements [`Figure`]: it draws itself on a plotters drawing area
 //! of any backend, and [`render`] picks the backend from the file name.
 
+mod heatmap;
 mod image_grid;
 mod line_chart;
 
+pub use heatmap::{ColourMap, heatmap};
 pub use image_grid::{GridImage, ImageGrid};
 pub use line_chart::{LineChart, Scale, Series};
 
