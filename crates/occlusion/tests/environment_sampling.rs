@@ -236,7 +236,13 @@ fn chi2_of(chart: &Chart, (observed, none): &(Vec<u64>, u64), pdf: &dyn Fn(DVec3
     let statistic: f64 = bins.iter().map(|(o, e)| (o - e).powi(2) / e).sum();
     let k = (bins.len() - 1) as f64;
     let z = ((statistic / k).cbrt() - (1.0 - 2.0 / (9.0 * k))) / (2.0 / (9.0 * k)).sqrt();
-    Chi2 { integral, statistic, dof: bins.len() - 1, z, impossible }
+    let r = Chi2 { integral, statistic, dof: bins.len() - 1, z, impossible };
+    eprintln!(
+        "χ² = {statistic:.1}, dof = {}, z = {z:+.2}, ∫ pdf − 1 = {:+.1e}",
+        r.dof,
+        integral - 1.0
+    );
+    r
 }
 
 fn light_chi2(light: &Light, chart: &Chart, seed: u64) -> Chi2 {
