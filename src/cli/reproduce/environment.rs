@@ -1,0 +1,269 @@
+//! The sections of `brdfkit reproduce` beyond the notes' occlusion: direct illumination under an
+//! environment, L_o = ∫ L_in V f_r cos θ dω, and Veach's classic comparison of light sampling,
+//! BRDF sampling and multiple importance sampling (Veach 1997, fig. 9.2) — as an image grid
+//! and as convergence studies.
+//!
+//! The four cases: a diffuse material (Lambertian, albedo 0.8) and a sharp Phong (n = 100, the
+//! energy-normalized (n+2)/(2π) lobe), each under a smooth sky (the built-in sky without its
+//! sun) and under a small bright sun (the built-in sky with its 0.5° sun, which carries about
+//! two thirds of the horizontal irradiance).
+
+use std::sync::Arc;
+
+use brdf::spec::ModelSpec;
+use brdf::{Brdf, Rgb};
+use occlusion::environment::{Sky, SkyParams};
+use occlusion::{
+    Estimator, Heuristic, Image, Integrand, Light, Query, RenderConfig, Scene, Sequence,
+    StudyConfig, Technique,
+};
+
+use super::{Context, Section};
+use crate::cli::CliError;
+use crate::cli::converge::{study_json, study_with_progress, write_plots};
+use crate::cli::render::{render_with_progress, write_image};
+use crate::plot::{self, GridImage, ImageGrid};
+
+/// The scene and the shading point of the studies.
+const SCENE: &str = "outdoor";
+const POINT: &str = "beside_sphere";
+
+/// The two materials: (short name, spec).
+const MATERIALS: [(&str, &str); 2] = [
+    ("diffuse", "Lambertian(albedo: 0.8)"),
+    ("Phong n = 100", "Phong(exponent: 100, normalization: Energy)"),
+];
+
+/// The two lights: (short name, file-name part, light, PNG exposure).
+fn lights() -> Result<[(&'static str, &'static str, Arc<Light>, f64); 2], CliError> {
+    let smooth = Sky::new(SkyParams { sun_irradiance: Rgb::ZERO, ..SkyParams::default() })?;
+    Ok([
+        ("smooth sky", "smooth", Arc::new(Light::Sky(smooth)), 2.5),
+        ("small bright sun", "sun", Arc::new(Light::sky()), 1.0),
+    ])
+}
+
+fn model(spec: &str) -> Result<Arc<dyn Brdf>, CliError> {
+    Ok(ModelSpec::parse(spec)?.build()?.into())
+}
+
+/// The strategies compared: light sampling, BRDF sampling, MIS (power heuristic).
+const STRATEGIES: [Technique; 3] =
+    [Technique::Light, Technique::Brdf, Technique::Mis(Heuristic::Power)];
+
+fn strategy_name(t: Technique) -> &'static str {
+    match t {
+        Technique::Light => "light sampling",
+        Technique::Brdf => "BRDF sampling",
+        Technique::Mis(Heuristic::Power) => "MIS (power)",
+        Technique::Mis(Heuristic::Balance) => "MIS (balance)",
+        _ => t.name(),
+    }
+}
+
+/// √(mean over surface pixels and channels of (a − b)²).
+fn rmse(a: &Image, b: &Image) -> f64 {
+    let mut sum = 0.0;
+    let mut n = 0usize;
+    for ((p, q), &c) in a.pixels.iter().zip(&b.pixels).zip(&a.coverage) {
+        if c {
+            let d = *p - *q;
+            sum += d.0.iter().map(|x| x * x).sum::<f64>();
+            n += 3;
+        }
+    }
+    if n == 0 { 0.0 } else { (sum / n as f64).sqrt() }
+}
+
+fn grid_image(img: &Image, exposure: f64, caption: String) -> GridImage {
+    GridImage { width: img.width, height: img.height, rgb: img.to_srgb8_exposed(exposure), caption }
+}
+
+/// Veach's figure on the outdoor scene: rows = material × light, columns = light sampling, BRDF
+/// sampling and MIS at 16 samples per pixel, and a 512-sample MIS reference; each cell captioned
+/// with its RMSE against the reference.
+pub(super) fn mis_grid(ctx: &Context) -> Result<Section, CliError> {
+    let scene = Scene::builtin(SCENE)?;
+    let camera = scene.camera().ok_or_else(|| CliError::Input("outdoor has no camera".into()))?;
+    let (w, h) = if ctx.quick { (60, 45) } else { (240, 180) };
+    let camera = camera.with_size(w, h);
+    let (spp, ref_spp) = if ctx.quick { (4, 32) } else { (16, 512) };
+    let mut cells = Vec::new();
+    let mut rows = Vec::new();
+    let mut files = Vec::new();
+    let mut summary = Vec::new();
+    for (mat_name, spec) in MATERIALS {
+        let m = model(spec)?;
+        for (light_name, light_file, light, exposure) in lights()? {
+            let render = |t: Technique, n: u32| -> Result<Image, CliError> {
+                let q = Query::lit(
+                    Integrand::Brdf(m.clone()),
+                    Estimator::random(t),
+                    Some(light.clone()),
+                )?;
+                let what = format!("{mat_name}, {light_name}: {} × {n}", t.name());
+                render_with_progress(
+                    &scene,
+                    &camera,
+                    &RenderConfig { query: q, samples: n, seed: ctx.seed },
+                    &what,
+                )
+            };
+            let reference = render(Technique::Mis(Heuristic::Power), ref_spp)?;
+            let mut errors = Vec::new();
+            for t in STRATEGIES {
+                let img = render(t, spp)?;
+                let e = rmse(&img, &reference);
+                errors.push((t, e));
+                cells.push(grid_image(
+                    &img,
+                    exposure,
+                    format!("{} · RMSE {e:.3}", strategy_name(t)),
+                ));
+            }
+            cells.push(grid_image(&reference, exposure, format!("MIS × {ref_spp} (reference)")));
+            let tag = format!(
+                "{}-{light_file}",
+                if mat_name == "diffuse" { "diffuse" } else { "phong100" }
+            );
+            let raw = format!("env-reference-{tag}.pfm");
+            write_image(&reference, &[ctx.path(&raw)])?;
+            files.push((
+                raw,
+                format!("{mat_name} under the {light_name}: the reference, float values"),
+            ));
+            rows.push(format!("{mat_name}\n{light_name}\n(PNG × {exposure})"));
+            let best = errors.iter().map(|e| e.1).fold(f64::INFINITY, f64::min);
+            let worst = errors.iter().max_by(|a, b| a.1.total_cmp(&b.1)).expect("three strategies");
+            summary.push(format!(
+                "{mat_name} under the {light_name}: RMSE {} ({})",
+                errors
+                    .iter()
+                    .map(|(t, e)| format!("{} {e:.3}", strategy_name(*t)))
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                if worst.1 > 3.0 * best {
+                    format!("{} fails: {:.0}× the best", strategy_name(worst.0), worst.1 / best)
+                } else {
+                    "no strategy fails".to_string()
+                }
+            ));
+        }
+    }
+    let mut columns: Vec<String> =
+        STRATEGIES.iter().map(|t| format!("{}, N = {spp}", strategy_name(*t))).collect();
+    columns.push(format!("reference, N = {ref_spp}"));
+    let grid = ImageGrid::new(
+        "Direct illumination under an environment: L_o = ∫ L_in V f_r cos θ dω (outdoor scene)",
+        columns,
+        rows,
+        cells,
+    );
+    plot::render(&ctx.path("env-mis-grid.png"), grid.size(), &grid)?;
+    files.insert(
+        0,
+        (
+            "env-mis-grid.png".into(),
+            "light sampling, BRDF sampling and MIS at the same sample count, with RMSE against \
+             the reference"
+                .into(),
+        ),
+    );
+    Ok(Section {
+        title: "Environment lighting: light sampling, BRDF sampling, MIS (Veach 1997, fig. 9.2)"
+            .into(),
+        explanation: format!(
+            "The course notes' next step after AO — a non-uniform L_in, with visibility, for any \
+             BRDF — on a scene under the built-in sky. Light sampling draws from the sky's \
+             luminance, BRDF sampling from the material, MIS combines them (Veach's \
+             multi-sample model, half the samples each, power heuristic). Each fails somewhere: \
+             BRDF sampling almost never finds a 0.5° sun, light sampling wastes its samples \
+             outside a sharp Phong lobe under a smooth sky; MIS stays within a small factor of \
+             the better of the two (it spends half of its samples on the weaker one). At {spp} \
+             samples per pixel: {}.",
+            summary.join("; ")
+        ),
+        files,
+    })
+}
+
+/// Convergence at one point for the four cases: RMSE versus N of light sampling, BRDF sampling
+/// and MIS (balance and power; power also with Sobol numbers).
+pub(super) fn convergence(ctx: &Context) -> Result<Section, CliError> {
+    let scene = Scene::builtin(SCENE)?;
+    let point = scene.point(POINT)?;
+    let estimators = vec![
+        Estimator::random(Technique::Light),
+        Estimator::random(Technique::Brdf),
+        Estimator::random(Technique::Mis(Heuristic::Balance)),
+        Estimator::random(Technique::Mis(Heuristic::Power)),
+        Estimator::new(Technique::Mis(Heuristic::Power), Sequence::Sobol),
+    ];
+    let main: Vec<Estimator> = estimators[..4].to_vec();
+    let mut files = Vec::new();
+    let mut summary = Vec::new();
+    for (mat_name, spec) in MATERIALS {
+        let integrand = Integrand::Brdf(model(spec)?);
+        for (light_name, light_file, light, _) in lights()? {
+            let mut config = if ctx.quick {
+                StudyConfig::powers_of_two(8, 8, ctx.seed)
+            } else {
+                StudyConfig::powers_of_two(14, 32, ctx.seed)
+            };
+            config.light = Some(light.clone());
+            let what = format!("{mat_name}, {light_name}");
+            let study =
+                study_with_progress(&scene, point, &integrand, &estimators, &config, &what)?;
+            let tag = format!(
+                "{}-{light_file}",
+                if mat_name == "diffuse" { "diffuse" } else { "phong100" }
+            );
+            let name = format!("env-convergence-{tag}");
+            let title = format!("{mat_name} under the {light_name} at `{POINT}`");
+            write_plots(&study, &main, &title, &ctx.path(&format!("{name}.png")))?;
+            let csv = format!("{name}.csv");
+            let text = study.to_csv();
+            brdf::io::write_atomic(&ctx.path(&csv), |w| w.write_all(text.as_bytes()))?;
+            let json = format!("{name}.json");
+            let text = format!("{:#}\n", study_json(&study, ctx.seed));
+            brdf::io::write_atomic(&ctx.path(&json), |w| w.write_all(text.as_bytes()))?;
+            files.push((
+                format!("{name}.png"),
+                format!("{title}: RMSE over {} runs versus N", study.runs),
+            ));
+            files.push((csv, "the data".into()));
+            files.push((json, "the data with timings".into()));
+            let at_max: Vec<(Estimator, f64)> = study
+                .curves
+                .iter()
+                .filter(|c| main.contains(&c.estimator))
+                .map(|c| (c.estimator, c.rows.last().map_or(f64::NAN, |r| r.rmse)))
+                .collect();
+            let best = at_max.iter().map(|x| x.1).fold(f64::INFINITY, f64::min);
+            summary.push(format!(
+                "{mat_name}/{light_name} (reference {:.4}): {}",
+                study.reference.value,
+                at_max
+                    .iter()
+                    .map(|(e, r)| format!("{e} {:.1}×", r / best))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ));
+        }
+    }
+    let n_max = if ctx.quick { 1 << 8 } else { 1 << 14 };
+    Ok(Section {
+        title: "Environment lighting: convergence of light sampling, BRDF sampling and MIS".into(),
+        explanation: format!(
+            "RMSE versus N at the point `{POINT}` of the outdoor scene (beside a sphere that hides \
+             part of the sky; ωo is the mirror image of the sun, so the Phong lobe points at \
+             it), for the four cases of the figure above, against a numerical reference \
+             (64 Sobol runs of 2¹⁶ balance-heuristic MIS samples). RMSE at N = {n_max} relative \
+             to the best strategy: {}. Every strategy converges as N^-1/2 once it has seen the \
+             sun; BRDF sampling's error under the sun stays at the sun's whole contribution \
+             until then.",
+            summary.join("; ")
+        ),
+        files,
+    })
+}
