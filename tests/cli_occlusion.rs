@@ -226,7 +226,7 @@ fn reproduce_quick_writes_every_figure_and_an_index() {
         }
     }
     assert!(referenced >= 15, "{referenced} files referenced");
-    for needle in ["Experiment 1", "Experiment 2", "N = 1", "image grid"] {
+    for needle in ["Experiment 1", "Experiment 2", "N = 1", "image grid", "Environment lighting"] {
         assert!(index.contains(needle), "{needle}");
     }
 }

@@ -71,8 +71,12 @@ pub fn decode_map(
 ) -> Result<LatLongMap, OcclusionError> {
     let err = |m: String| OcclusionError::Light { origin: origin.to_string(), message: m };
     let reader = ImageReader::with_format(Cursor::new(bytes), format.image_format());
-    let img =
-        reader.decode().map_err(|e| err(format!("not a readable {} file: {e}", format.name())))?;
+    let img = reader.decode().map_err(|e| {
+        let truncated = matches!(&e, image::ImageError::IoError(io)
+                if io.kind() == std::io::ErrorKind::UnexpectedEof);
+        let why = if truncated { "the file ends early (truncated?)".into() } else { e.to_string() };
+        err(format!("not a readable {} file: {why}", format.name()))
+    })?;
     let rgb = img.to_rgb32f();
     let (w, h) = rgb.dimensions();
     let pixels: Vec<[f32; 3]> = rgb.pixels().map(|p| p.0).collect();
