@@ -1,8 +1,14 @@
-//! The cost of environment lighting per sample, on one thread (target: ≤ 100 ns per environment
-//! sample): drawing a direction from a 1024 × 512 latitude–longitude map (two binary searches,
-//! the sin θ Jacobian), from the 64 × 32 map of `data/envmaps/` and from the analytic sky, and
-//! evaluating the map's pdf and radiance (what MIS adds per BRDF sample) — with, as a baseline in
-//! the same run, drawing uniform directions on the sphere from the same numbers.
+//! The cost of environment lighting.
+//!
+//! - Per sample, on one thread (target: ≤ 100 ns per environment sample): drawing a direction
+//!   from a 1024 × 512 latitude–longitude map (two guided searches, the sin θ Jacobian), from
+//!   the 64 × 32 map of `data/envmaps/` and from the analytic sky, and evaluating the map's pdf
+//!   and radiance (what MIS adds per BRDF sample) — with, as a baseline in the same run, drawing
+//!   uniform directions on the sphere from the same numbers.
+//! - A 512 × 512 render of the outdoor scene at 64 samples per pixel under the sky, with MIS
+//!   (power heuristic), on every core — with, as a baseline in the same run, the same render of
+//!   ambient occlusion (cosine sampling, no light). The variance the MIS render reaches is
+//!   measured by `cargo run --release -p occlusion --example environment_render`.
 //!
 //! `cargo bench -p occlusion --bench environment`; criterion's throughput is in samples/s.
 
@@ -12,8 +18,8 @@ use std::path::PathBuf;
 use brdf::warp::sample_uniform_sphere;
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use glam::{DVec2, DVec3};
-use occlusion::Light;
 use occlusion::environment::{Sky, files};
+use occlusion::{Estimator, Heuristic, Integrand, Light, Query, RenderConfig, Scene, Technique};
 use rand::{RngExt, SeedableRng};
 
 const BATCH: usize = 4096;
@@ -48,5 +54,35 @@ fn bench(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench);
+fn render_bench(c: &mut Criterion) {
+    let scene = Scene::builtin("outdoor").expect("a built-in scene");
+    let camera = scene.camera().expect("a camera").with_size(512, 512);
+    let model = brdf::ModifiedPhong::new(
+        brdf::Rgb::splat(0.5),
+        brdf::Rgb::splat(0.45),
+        40.0,
+        brdf::PhongNormalization::Energy,
+    )
+    .expect("a valid model");
+    let mis = Query::lit(
+        Integrand::brdf(model),
+        Estimator::random(Technique::Mis(Heuristic::Power)),
+        Some(std::sync::Arc::new(Light::sky())),
+    )
+    .expect("MIS applies");
+    let ao = Query::new(Integrand::Ambient, Estimator::random(Technique::Cosine)).expect("AO");
+    let mut g = c.benchmark_group("render 512×512, 64 spp");
+    g.sample_size(10);
+    g.measurement_time(std::time::Duration::from_secs(40));
+    g.throughput(Throughput::Elements(512 * 512 * 64));
+    for (name, query) in [("baseline: AO, cosine", ao), ("sky, MIS (power)", mis)] {
+        let config = RenderConfig { query, samples: 64, seed: 1 };
+        g.bench_function(name, |b| {
+            b.iter(|| occlusion::render(&scene, &camera, &config, &|_| {}).expect("renders"))
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench, render_bench);
 criterion_main!(benches);
