@@ -92,6 +92,8 @@ pub(super) fn mis_grid(ctx: &Context) -> Result<Section, CliError> {
     let mut rows = Vec::new();
     let mut files = Vec::new();
     let mut summary = Vec::new();
+    // The largest ratio of MIS's RMSE to the best strategy's, over the four cases.
+    let mut mis_worst = 0.0f64;
     for (mat_name, spec) in MATERIALS {
         let m = model(spec)?;
         for (light_name, light_file, light, exposure) in lights()? {
@@ -135,6 +137,11 @@ pub(super) fn mis_grid(ctx: &Context) -> Result<Section, CliError> {
             rows.push(format!("{mat_name}\n{light_name}\n(PNG × {exposure})"));
             let best = errors.iter().map(|e| e.1).fold(f64::INFINITY, f64::min);
             let worst = errors.iter().max_by(|a, b| a.1.total_cmp(&b.1)).expect("three strategies");
+            for (t, e) in &errors {
+                if matches!(t, Technique::Mis(_)) {
+                    mis_worst = mis_worst.max(e / best);
+                }
+            }
             summary.push(format!(
                 "{mat_name} under the {light_name}: RMSE {} ({})",
                 errors
@@ -142,7 +149,7 @@ pub(super) fn mis_grid(ctx: &Context) -> Result<Section, CliError> {
                     .map(|(t, e)| format!("{} {e:.3}", strategy_name(*t)))
                     .collect::<Vec<_>>()
                     .join(", "),
-                if worst.1 > 3.0 * best {
+                if worst.1 > FAILS_AT * best {
                     format!("{} fails: {:.0}× the best", strategy_name(worst.0), worst.1 / best)
                 } else {
                     "no strategy fails".to_string()
@@ -180,7 +187,8 @@ pub(super) fn mis_grid(ctx: &Context) -> Result<Section, CliError> {
              BRDF sampling almost never finds a 0.5° sun, light sampling wastes its samples \
              outside a sharp Phong lobe under a smooth sky; MIS stays within a small factor of \
              the better of the two (it spends half of its samples on the weaker one). At {spp} \
-             samples per pixel: {}.",
+             samples per pixel: {}. MIS's RMSE is at most {mis_worst:.1}× the best strategy's \
+             in every case.",
             summary.join("; ")
         ),
         files,
@@ -202,6 +210,7 @@ pub(super) fn convergence(ctx: &Context) -> Result<Section, CliError> {
     let main: Vec<Estimator> = estimators[..4].to_vec();
     let mut files = Vec::new();
     let mut summary = Vec::new();
+    let mut cases: Vec<Case> = Vec::new();
     for (mat_name, spec) in MATERIALS {
         let integrand = Integrand::Brdf(model(spec)?);
         for (light_name, light_file, light, _) in lights()? {
@@ -233,22 +242,28 @@ pub(super) fn convergence(ctx: &Context) -> Result<Section, CliError> {
             ));
             files.push((csv, "the data".into()));
             files.push((json, "the data with timings".into()));
-            let at_max: Vec<(Estimator, f64)> = study
+            let at_max: Vec<(Estimator, f64, Option<f64>)> = study
                 .curves
                 .iter()
                 .filter(|c| main.contains(&c.estimator))
-                .map(|c| (c.estimator, c.rows.last().map_or(f64::NAN, |r| r.rmse)))
+                .map(|c| (c.estimator, c.rows.last().map_or(f64::NAN, |r| r.rmse), c.slope()))
                 .collect();
             let best = at_max.iter().map(|x| x.1).fold(f64::INFINITY, f64::min);
+            let relative: Vec<_> = at_max.iter().map(|&(e, r, s)| (e, r / best, s)).collect();
             summary.push(format!(
                 "{mat_name}/{light_name} (reference {:.4}): {}",
                 study.reference.value,
-                at_max
+                relative
                     .iter()
-                    .map(|(e, r)| format!("{e} {:.1}×", r / best))
+                    .map(|(e, r, _)| format!("{e} {r:.1}×"))
                     .collect::<Vec<_>>()
                     .join(", ")
             ));
+            cases.push(Case {
+                name: format!("{mat_name} under the {light_name}"),
+                sun: light_file == "sun",
+                rows: relative,
+            });
         }
     }
     let n_max = if ctx.quick { 1 << 8 } else { 1 << 14 };
@@ -259,11 +274,138 @@ pub(super) fn convergence(ctx: &Context) -> Result<Section, CliError> {
              part of the sky; ωo is the mirror image of the sun, so the Phong lobe points at \
              it), for the four cases of the figure above, against a numerical reference \
              (64 Sobol runs of 2¹⁶ balance-heuristic MIS samples). RMSE at N = {n_max} relative \
-             to the best strategy: {}. Every strategy converges as N^-1/2 once it has seen the \
-             sun; BRDF sampling's error under the sun stays at the sun's whole contribution \
-             until then.",
-            summary.join("; ")
+             to the best strategy: {}. {}",
+            summary.join("; "),
+            verdict(&cases)
         ),
         files,
     })
+}
+
+/// A strategy fails in a case when its RMSE at the largest N is more than this many times the
+/// best strategy's.
+const FAILS_AT: f64 = 3.0;
+
+/// One convergence study's outcome.
+struct Case {
+    /// "material under the light".
+    name: String,
+    /// Whether the light has the small sun.
+    sun: bool,
+    /// Per strategy: its RMSE at the largest N over the best strategy's, and its fitted slope.
+    rows: Vec<(Estimator, f64, Option<f64>)>,
+}
+
+/// The conclusion of the convergence studies, read from their numbers: where each single
+/// strategy fails, the worst ratio of MIS to the best strategy, and the fitted slopes.
+fn verdict(cases: &[Case]) -> String {
+    let is_mis = |e: &Estimator| matches!(e.technique, Technique::Mis(_));
+    let slope = |s: Option<f64>| s.map_or("none".to_string(), |s| format!("{s:+.2}"));
+    let mut failures = Vec::new();
+    let mut mis_worst = (0.0f64, "");
+    let (mut slow, mut slow_sun) = (Vec::new(), Vec::new());
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for Case { name: case, sun, rows } in cases {
+        for &(e, ratio, s) in rows {
+            if is_mis(&e) {
+                if ratio > mis_worst.0 {
+                    mis_worst = (ratio, case);
+                }
+            } else if ratio > FAILS_AT {
+                failures.push(format!("{e} ({case}: {ratio:.0}×, slope {})", slope(s)));
+            }
+            match s {
+                Some(s) if ratio <= FAILS_AT => {
+                    lo = lo.min(s);
+                    hi = hi.max(s);
+                }
+                _ if ratio > FAILS_AT && !s.is_some_and(|s| s < -0.4) => {
+                    if *sun { &mut slow_sun } else { &mut slow }.push(format!("{e} ({case})"))
+                }
+                _ => {}
+            }
+        }
+    }
+    let mut text = if failures.is_empty() {
+        format!("No single strategy is more than {FAILS_AT}× the best here. ")
+    } else {
+        format!("Single strategies fail: {}. ", failures.join("; "))
+    };
+    text.push_str(&format!(
+        "MIS does not: its RMSE is at most {:.1}× the best strategy's in every case (the worst: \
+         {}), the price of spending half of its samples on the weaker technique. ",
+        mis_worst.0, mis_worst.1
+    ));
+    if lo <= hi {
+        text.push_str(&format!(
+            "The strategies that do not fail have fitted slopes between {lo:.2} and {hi:.2} \
+             (N^-1/2). "
+        ));
+    }
+    if !slow_sun.is_empty() {
+        text.push_str(&format!(
+            "For {} the RMSE does not yet fall as N^-1/2: until a run draws a direction inside \
+             the 0.5° sun its error is the sun's whole contribution, and each rare hit adds a \
+             spike of L/pdf, so the error first stays flat, then jumps up, and only then starts \
+             to fall. ",
+            slow_sun.join(" and ")
+        ));
+    }
+    if !slow.is_empty() {
+        text.push_str(&format!(
+            "For {} the RMSE does not yet fall as N^-1/2 at the largest N.",
+            slow.join(" and ")
+        ));
+    }
+    text
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn case(name: &str, sun: bool, rows: &[(Technique, f64, f64)]) -> Case {
+        Case {
+            name: name.into(),
+            sun,
+            rows: rows.iter().map(|&(t, r, s)| (Estimator::random(t), r, Some(s))).collect(),
+        }
+    }
+
+    #[test]
+    fn the_verdict_names_each_failure_and_the_worst_mis_ratio() {
+        let power = Technique::Mis(Heuristic::Power);
+        let cases = [
+            case(
+                "a under the sun",
+                true,
+                &[(Technique::Light, 1.0, -0.5), (Technique::Brdf, 100.0, 0.1), (power, 1.2, -0.5)],
+            ),
+            case(
+                "b under the sky",
+                false,
+                &[
+                    (Technique::Light, 50.0, -0.5),
+                    (Technique::Brdf, 1.0, -0.49),
+                    (power, 2.5, -0.48),
+                ],
+            ),
+        ];
+        let text = verdict(&cases);
+        assert!(text.contains("brdf (a under the sun: 100×, slope +0.10)"), "{text}");
+        assert!(text.contains("light (b under the sky: 50×, slope -0.50)"), "{text}");
+        assert!(
+            text.contains(
+                "at most 2.5× the best strategy's in every case (the worst: b under the sky)"
+            ),
+            "{text}"
+        );
+        assert!(text.contains("between -0.50 and -0.48"), "{text}");
+        // The slow one is under the sun and gets the sun's explanation; the sky's failure
+        // converges at N^-1/2 and is not called slow.
+        assert!(text.contains("For brdf (a under the sun) the RMSE does not yet fall"), "{text}");
+        assert!(!text.contains("light (b under the sky) the RMSE"), "{text}");
+        let fine = [case("c", false, &[(Technique::Light, 1.0, -0.5), (power, 1.5, -0.5)])];
+        assert!(verdict(&fine).starts_with("No single strategy is more than 3×"));
+    }
 }
