@@ -270,6 +270,37 @@ fn lambertians_and_phong_under_the_sky_match_the_closed_forms() {
 }
 
 #[test]
+fn tabulated_and_measured_brdfs_under_the_sky_match_the_closed_forms() {
+    // Any `Brdf` works under a light, with its own sampling and pdf in BRDF sampling and MIS: a
+    // table (`Table::tabulate`, whose sampler is a piecewise-constant distribution per outgoing
+    // cell) and a MERL table (`Merl::from_fn`, sampled through a table of itself mixed with
+    // cosine), both of a constant f_r = ρ/π, so that the closed form of the Lambertian holds
+    // exactly: ρ (A + ⅔B) under the smooth sky, plus ρ E cos θ☉/π with the sun.
+    let (scene, top) = lone_top();
+    let albedo = 0.7;
+    let table = brdf::Table::tabulate(
+        &Lambertian::new(Rgb::splat(albedo)).unwrap(),
+        brdf::models::table::Layout::Isotropic { theta_i: 7, theta_o: 7, delta_phi: 9 },
+    )
+    .unwrap();
+    let merl = brdf::measured::Merl::from_fn(|_| Rgb::splat(albedo / PI));
+    let d = SkyParams::default();
+    let smooth = Sky::new(SkyParams { sun_irradiance: Rgb::ZERO, ..d }).unwrap();
+    for integrand in [Integrand::brdf(table), Integrand::brdf(merl)] {
+        for (sky, techniques) in [(smooth.clone(), None), (Sky::default(), Some(LIGHT_SAMPLING))] {
+            let p = *sky.params();
+            let sun = p.sun_irradiance * (sky.sun_direction().z / PI);
+            let expected = (p.horizon + (p.zenith - p.horizon) * (2.0 / 3.0) + sun) * albedo;
+            let light = Light::Sky(sky);
+            match techniques {
+                None => check_all(&scene, &top, &integrand, &light, expected),
+                Some(t) => check_some(&scene, &top, &integrand, &light, expected, t),
+            }
+        }
+    }
+}
+
+#[test]
 fn the_generated_map_file_matches_its_pixel_sum() {
     // data/envmaps/sky-64x32.hdr (made by `brdfkit envmap sky`): AO facing up with nothing
     // above is (1/π) Σ L_pixel Δφ (sin²θ₁ − sin²θ₀)/2 over the upper rows, summed here.
