@@ -12,7 +12,8 @@ use super::progress;
 use super::render::IntegrandArgs;
 use crate::plot::{self, LineChart, Scale, Series};
 
-/// Measure the convergence of estimators at a shading point of a scene.
+/// Measure the convergence of estimators at a shading point of a scene (under a --light: light
+/// sampling, BRDF sampling and MIS).
 #[derive(Debug, clap::Args)]
 pub struct ConvergeArgs {
     /// The scene: a RON file (see data/scenes/) or builtin:NAME.

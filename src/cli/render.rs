@@ -75,7 +75,8 @@ impl IntegrandArgs {
     }
 }
 
-/// Render an image of occlusion (PNG, and PFM with exact float values).
+/// Render an image of occlusion, or of direct illumination under a --light (PNG, and PFM with
+/// exact float values).
 #[derive(Debug, clap::Args)]
 pub struct RenderArgs {
     /// The scene: a RON file (see data/scenes/) or builtin:NAME.
