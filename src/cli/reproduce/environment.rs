@@ -34,8 +34,11 @@ const MATERIALS: [(&str, &str); 2] = [
     ("Phong n = 100", "Phong(exponent: 100, normalization: Energy)"),
 ];
 
-/// The two lights: (short name, file-name part, light, PNG exposure).
-fn lights() -> Result<[(&'static str, &'static str, Arc<Light>, f64); 2], CliError> {
+/// A light of the figures: (short name, file-name part, light, PNG exposure).
+type FigureLight = (&'static str, &'static str, Arc<Light>, f64);
+
+/// The two lights.
+fn lights() -> Result<[FigureLight; 2], CliError> {
     let smooth = Sky::new(SkyParams { sun_irradiance: Rgb::ZERO, ..SkyParams::default() })?;
     Ok([
         ("smooth sky", "smooth", Arc::new(Light::Sky(smooth)), 2.5),
