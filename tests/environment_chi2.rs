@@ -135,32 +135,49 @@ fn data_map() -> LatLongMap {
     files::read_map(&p).expect("the data map reads")
 }
 
-#[test]
-fn environment_samplers_pass_verify_s_chi_square_test() {
-    let big_sun = SkyParams { sun_radius: 8.0, ..SkyParams::default() };
-    let lights = [
-        Light::Map(without_poles(&data_map())),
-        Light::sky(),
-        Light::Sky(
-            Sky::new(SkyParams { sun_irradiance: Rgb::ZERO, ..SkyParams::default() }).unwrap(),
-        ),
-        Light::Sky(Sky::new(big_sun).unwrap()),
-        Light::Cap(UniformCap::new(Rgb::ONE, DVec3::new(1.0, 0.5, 0.2), 25.0).unwrap()),
-        Light::Cap(UniformCap::new(Rgb::ONE, DVec3::Z, 90.0).unwrap()),
-    ];
-    let failed: Vec<String> = lights
-        .into_iter()
-        .map(|l| (l.name(), check(l, Bug::None)))
-        .filter(|(_, r)| !r.passed)
-        .map(|(n, r)| format!("{n}: p = {}", r.p_value))
-        .collect();
-    assert!(failed.is_empty(), "{failed:?}");
+/// The light passes the test (one test per light, so that each stays short).
+fn passes(light: Light) {
+    let name = light.name();
+    let r = check(light, Bug::None);
+    assert!(r.passed, "{name}: p = {}", r.p_value);
 }
 
 #[test]
-fn verify_s_chi_square_rejects_a_map_pdf_without_its_jacobian_and_a_sky_pdf_without_its_sun() {
+fn the_data_map_sampler_passes_verify_s_chi_square_test() {
+    passes(Light::Map(without_poles(&data_map())));
+}
+
+#[test]
+fn the_sky_sampler_passes_verify_s_chi_square_test() {
+    passes(Light::sky());
+}
+
+#[test]
+fn the_smooth_sky_sampler_passes_verify_s_chi_square_test() {
+    let smooth = SkyParams { sun_irradiance: Rgb::ZERO, ..SkyParams::default() };
+    passes(Light::Sky(Sky::new(smooth).unwrap()));
+}
+
+#[test]
+fn a_big_sun_s_sampler_passes_verify_s_chi_square_test() {
+    let big_sun = SkyParams { sun_radius: 8.0, ..SkyParams::default() };
+    passes(Light::Sky(Sky::new(big_sun).unwrap()));
+}
+
+#[test]
+fn cap_samplers_pass_verify_s_chi_square_test() {
+    passes(Light::Cap(UniformCap::new(Rgb::ONE, DVec3::new(1.0, 0.5, 0.2), 25.0).unwrap()));
+    passes(Light::Cap(UniformCap::new(Rgb::ONE, DVec3::Z, 90.0).unwrap()));
+}
+
+#[test]
+fn verify_s_chi_square_rejects_a_map_pdf_without_its_jacobian() {
     let r = check(Light::Map(without_poles(&data_map())), Bug::NoJacobian);
     assert!(!r.passed, "{r:?}");
+}
+
+#[test]
+fn verify_s_chi_square_rejects_a_sky_pdf_without_its_sun() {
     let r = check(Light::sky(), Bug::NoSun);
     assert!(!r.passed, "{r:?}");
 }

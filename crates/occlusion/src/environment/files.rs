@@ -63,20 +63,41 @@ pub fn read_map(path: &Path) -> Result<LatLongMap, OcclusionError> {
     decode_map(&bytes, format, &path.display().to_string())
 }
 
-/// Decodes map bytes in `format`; `origin` names the data in messages.
+/// The largest map read, width × height in pixels (a "32K" lat-long map; the largest
+/// published environment maps are 16K × 8K).
+pub const MAX_MAP_SIZE: (u32, u32) = (32768, 16384);
+
+/// Decodes map bytes in `format`; `origin` names the data in messages. Maps larger than
+/// [`MAX_MAP_SIZE`] are errors.
 pub fn decode_map(
     bytes: &[u8],
     format: MapFormat,
     origin: &str,
 ) -> Result<LatLongMap, OcclusionError> {
     let err = |m: String| OcclusionError::Light { origin: origin.to_string(), message: m };
-    let reader = ImageReader::with_format(Cursor::new(bytes), format.image_format());
-    let img = reader.decode().map_err(|e| {
+    let unreadable = |e: image::ImageError| {
         let truncated = matches!(&e, image::ImageError::IoError(io)
                 if io.kind() == std::io::ErrorKind::UnexpectedEof);
         let why = if truncated { "the file ends early (truncated?)".into() } else { e.to_string() };
         err(format!("not a readable {} file: {why}", format.name()))
-    })?;
+    };
+    let reader = || ImageReader::with_format(Cursor::new(bytes), format.image_format());
+    // The size first, from the header alone: a damaged header can declare millions of pixels
+    // that a decoder such as OpenEXR's then fills in, and building the sampler of such a map
+    // would take seconds before anything said the file is wrong.
+    let (w, h) = reader().into_dimensions().map_err(unreadable)?;
+    let (max_w, max_h) = MAX_MAP_SIZE;
+    if w > max_w || h > max_h {
+        return Err(err(format!(
+            "{w} × {h} pixels: a latitude–longitude map is at most {max_w} × {max_h}"
+        )));
+    }
+    let mut limits = image::Limits::default();
+    limits.max_image_width = Some(max_w);
+    limits.max_image_height = Some(max_h);
+    let mut reader = reader();
+    reader.limits(limits);
+    let img = reader.decode().map_err(unreadable)?;
     let rgb = img.to_rgb32f();
     let (w, h) = rgb.dimensions();
     let pixels: Vec<[f32; 3]> = rgb.pixels().map(|p| p.0).collect();
@@ -160,6 +181,20 @@ mod tests {
                 let _ = decode_map(&bad, format, "flipped");
             }
             assert!(decode_map(b"", format, "empty").is_err());
+            let huge = LatLongMap::new(
+                MAX_MAP_SIZE.0 as usize + 1,
+                1,
+                vec![[1.0; 3]; MAX_MAP_SIZE.0 as usize + 1],
+                "huge",
+            )
+            .unwrap();
+            let e = decode_map(&encode_map(&huge, format).unwrap(), format, "huge.file")
+                .unwrap_err()
+                .to_string();
+            assert!(
+                e.starts_with("huge.file: 32769 × 1 pixels: a latitude–longitude map is at most"),
+                "{e}"
+            );
             assert!(decode_map(b"P6\n1 1\n255\n\0\0\0", format, "ppm").is_err());
         }
         let e = read_map(Path::new("/nonexistent/sky.hdr")).unwrap_err().to_string();
