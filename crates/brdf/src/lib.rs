@@ -60,7 +60,7 @@ pub mod spec;
 pub mod warp;
 
 pub use error::BrdfError;
-pub use model::{Brdf, BrdfSample, LobeHint};
+pub use model::{Brdf, BrdfSample, IncidentGrid, LobeHint};
 pub use models::Formula;
 pub use models::{Lambertian, ModifiedPhong, Phong, PhongNormalization, Table};
 pub use rgb::Rgb;

@@ -45,6 +45,21 @@ pub trait Brdf: Send + Sync {
         None
     }
 
+    /// The lines of the incident hemisphere along which `eval(·, wo)` and `pdf(·, wo)` may have
+    /// kinks or jumps, for models that are smooth between them (tables). Integrators align
+    /// their panels with these lines instead of searching for the kinks. `None` (the default)
+    /// means "no such structure is known".
+    fn incident_grid(&self, _wo: DVec3) -> Option<IncidentGrid> {
+        None
+    }
+
+    /// Like [`Brdf::incident_grid`], for `pdf(·, wo)` alone: models whose density is tabulated
+    /// but whose value is not (measured data sampled through a table) give the density's lines
+    /// here. The default is [`Brdf::incident_grid`].
+    fn pdf_grid(&self, wo: DVec3) -> Option<IncidentGrid> {
+        self.incident_grid(wo)
+    }
+
     /// True when f_r depends on the azimuths only through φi − φo (rotation about the normal
     /// leaves it unchanged). The default, `false`, is always safe.
     fn is_isotropic(&self) -> bool {
@@ -95,6 +110,17 @@ impl LobeHint {
     }
 }
 
+/// Circles of constant θi and meridians of constant φi (local frame) that cut the incident
+/// hemisphere into cells inside each of which a model is smooth (see
+/// [`Brdf::incident_grid`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct IncidentGrid {
+    /// Polar angles in [0, π/2], ascending (0 and π/2 may be omitted: they are always lines).
+    pub theta: Vec<f64>,
+    /// Azimuths in [0, 2π), ascending (the meridian φ = 0 is always a line).
+    pub phi: Vec<f64>,
+}
+
 macro_rules! forward_brdf {
     ($($ptr:ty),*) => {$(
         impl<T: Brdf + ?Sized> Brdf for $ptr {
@@ -103,6 +129,8 @@ macro_rules! forward_brdf {
             fn sample(&self, wo: DVec3, u: DVec2) -> Option<BrdfSample> { (**self).sample(wo, u) }
             fn pdf(&self, wi: DVec3, wo: DVec3) -> f64 { (**self).pdf(wi, wo) }
             fn lobe(&self, wo: DVec3) -> Option<LobeHint> { (**self).lobe(wo) }
+            fn incident_grid(&self, wo: DVec3) -> Option<IncidentGrid> { (**self).incident_grid(wo) }
+            fn pdf_grid(&self, wo: DVec3) -> Option<IncidentGrid> { (**self).pdf_grid(wo) }
             fn is_isotropic(&self) -> bool { (**self).is_isotropic() }
             fn eval_cos(&self, wi: DVec3, wo: DVec3) -> Rgb { (**self).eval_cos(wi, wo) }
         }

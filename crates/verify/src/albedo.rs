@@ -10,7 +10,7 @@ use glam::DVec3;
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::integrate::{Domain, IntegrationConfig, NonFinite, integrate};
+use crate::integrate::{Domain, IntegrationConfig, NonFinite, integrate, integrate_on_grid_or};
 
 /// ρ(wo) for one outgoing direction.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
@@ -90,8 +90,15 @@ pub fn albedo(
             }
             v[c]
         };
-        let r = integrate(&g, Domain::UpperHemisphere, hint, config)
-            .map_err(|e: NonFinite| AlbedoNonFinite { wi: e.direction, wo, value: e.value })?;
+        let grid = model.incident_grid(wo);
+        let r = integrate_on_grid_or(&g, Domain::UpperHemisphere, grid.as_ref(), config, || {
+            integrate(&g, Domain::UpperHemisphere, hint, config)
+        })
+        .map_err(|e: NonFinite| AlbedoNonFinite {
+            wi: e.direction,
+            wo,
+            value: e.value,
+        })?;
         channels[c] = r.value;
         done[c] = true;
         error = error.max(r.error_estimate);
@@ -133,8 +140,14 @@ pub struct MaxAlbedo {
 
 /// Golden-section search for the maximum of `f` on [a, b], starting from the bracket; returns
 /// the best point evaluated (the ends included).
+///
+/// `f` returns a value and the error bound of that value. The search stops when the bracket is
+/// narrower than `tol`, or when the two interior values differ by no more than the sum of
+/// their error bounds: the comparison that decides which side to keep is then below the
+/// resolution of the integrals (non-smooth integrands such as nearest-bin measured data, whose
+/// integrals stop at their evaluation budget), and further steps would choose at random.
 fn golden_max<E>(
-    f: &mut impl FnMut(f64) -> Result<f64, E>,
+    f: &mut impl FnMut(f64) -> Result<(f64, f64), E>,
     a: f64,
     b: f64,
     tol: f64,
@@ -143,28 +156,26 @@ fn golden_max<E>(
     let (mut a, mut b) = (a, b);
     let mut c = b - INV_PHI * (b - a);
     let mut d = a + INV_PHI * (b - a);
-    let (mut fc, mut fd) = (f(c)?, f(d)?);
-    let (fa, fb) = (f(a)?, f(b)?);
+    let ((mut fc, mut ec), (mut fd, mut ed)) = (f(c)?, f(d)?);
+    let ((fa, _), (fb, _)) = (f(a)?, f(b)?);
     let mut best = [(a, fa), (b, fb), (c, fc), (d, fd)]
         .into_iter()
         .max_by(|x, y| x.1.total_cmp(&y.1))
         .unwrap_or((a, fa));
-    while b - a > tol {
+    while b - a > tol && (fc - fd).abs() > ec + ed {
         if fc >= fd {
             b = d;
-            d = c;
-            fd = fc;
+            (d, fd, ed) = (c, fc, ec);
             c = b - INV_PHI * (b - a);
-            fc = f(c)?;
+            (fc, ec) = f(c)?;
             if fc > best.1 {
                 best = (c, fc);
             }
         } else {
             a = c;
-            c = d;
-            fc = fd;
+            (c, fc, ec) = (d, fd, ed);
             d = a + INV_PHI * (b - a);
-            fd = f(d)?;
+            (fd, ed) = f(d)?;
             if fd > best.1 {
                 best = (d, fd);
             }
@@ -177,12 +188,14 @@ fn golden_max<E>(
 ///
 /// A scan over θo (19 angles from 0 to [`MAX_THETA_O`]; times 12 azimuths when not
 /// `isotropic`) finds the best grid point; golden-section searches in θo (alternating with φo
-/// when not isotropic) over the neighbouring grid cells refine it to 1e-7 rad. The grid points
+/// when not isotropic) over the neighbouring grid cells refine it to 1e-7 rad, or until two
+/// values compared differ by less than the sum of their `error` bounds. The grid points
 /// and every point evaluated compete, so a maximum at θo = 0 is found exactly. Returns the best
 /// value with its (θo, φo), the scan and the number of evaluations of `f`.
 pub fn search_max<T: Clone + Send, E: Send>(
     f: &(dyn Fn(f64, f64) -> Result<T, E> + Sync),
     key: fn(&T) -> f64,
+    error: fn(&T) -> f64,
     isotropic: bool,
 ) -> Result<Searched<T>, E> {
     let n_theta = 19;
@@ -210,8 +223,8 @@ pub fn search_max<T: Clone + Send, E: Send>(
         let mut ft = |x: f64| {
             evaluations += 1;
             let v = f(x, p)?;
-            let k = key(&v);
-            if k > key(&best.2) {
+            let k = (key(&v), error(&v));
+            if k.0 > key(&best.2) {
                 best = (x, p, v);
             }
             Ok(k)
@@ -221,8 +234,8 @@ pub fn search_max<T: Clone + Send, E: Send>(
             let mut fp = |y: f64| {
                 evaluations += 1;
                 let v = f(t, y)?;
-                let k = key(&v);
-                if k > key(&best.2) {
+                let k = (key(&v), error(&v));
+                if k.0 > key(&best.2) {
                     best = (t, y.rem_euclid(std::f64::consts::TAU), v);
                 }
                 Ok(k)
@@ -254,11 +267,16 @@ pub fn max_albedo(
     model: &dyn Brdf,
     config: &IntegrationConfig,
 ) -> Result<MaxAlbedo, AlbedoNonFinite> {
-    // The search only locates the maximum: a looser tolerance and no cross-check; the value
-    // at the maximum is recomputed with the full configuration.
-    let fast = config.without_cross_check().with_rel_tol(config.rel_tol.max(1e-9));
+    // The search only locates the maximum: a looser tolerance, no cross-check and a hundredth of
+    // the evaluation budget (which only integrands that do not converge, such as nearest-bin
+    // measured data, ever reach); the value at the maximum is recomputed with the full
+    // configuration.
+    let fast = IntegrationConfig {
+        max_evaluations: config.max_evaluations / 100,
+        ..config.without_cross_check().with_rel_tol(config.rel_tol.max(1e-9))
+    };
     let f = |t: f64, p: f64| albedo(model, t, p, &fast);
-    let s = search_max(&f, Albedo::max_channel, model.is_isotropic())?;
+    let s = search_max(&f, Albedo::max_channel, |a| a.error_estimate, model.is_isotropic())?;
     let at = albedo(model, s.theta_o, s.phi_o, config)?;
     Ok(MaxAlbedo {
         at,

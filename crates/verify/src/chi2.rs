@@ -19,17 +19,20 @@
 //!   the test passes when p ≥ the Šidák-corrected level 1 − (1 − α)^{1/k} for k tests. Samples
 //!   in cells where the pdf integrates to 0, or ∫ pdf > 1, fail outright.
 
-use std::f64::consts::TAU;
+use std::f64::consts::{FRAC_PI_2, TAU};
 
-use brdf::Brdf;
 use brdf::geometry::direction_from_cos_theta;
+use brdf::{Brdf, IncidentGrid};
 use glam::{DVec2, DVec3};
 use rand::{RngExt, SeedableRng};
 use rayon::prelude::*;
 use serde::Serialize;
 use statrs::distribution::{ChiSquared, ContinuousCDF};
 
-use crate::integrate::{Domain, IntegrationConfig, Rule, integrate_line_until, integrate_robust};
+use crate::integrate::{
+    Domain, IntegrationConfig, Rule, integrate_line_until, integrate_on_grid_or, integrate_robust,
+    six_point,
+};
 use crate::report::Direction;
 
 /// Parameters of one chi-square test.
@@ -174,8 +177,53 @@ fn cell_probability(
     integrate_line_until(&inner, z0, z1, 0.5 * tol, Rule::ClenshawCurtis, 10, &stop).value
 }
 
+/// ∫ pdf over one cell for a model whose density is smooth between the lines of an
+/// [`IncidentGrid`] (a table's piecewise-constant sampling density): the cell is cut along the
+/// grid's lines, and each piece is integrated in (θ, φ), with the Jacobian sin θ, by a tensor
+/// 6-point Gauss–Legendre rule — exact for a density constant in (θ, φ) per piece, where
+/// adaptive bisection would chase the jumps until its budget ran out.
+fn cell_probability_on_grid(
+    pdf: &(impl Fn(DVec3) -> f64 + ?Sized),
+    grid: &IncidentGrid,
+    z0: f64,
+    z1: f64,
+    p0: f64,
+    p1: f64,
+) -> f64 {
+    let rule = six_point();
+    let cuts = |lines: &mut dyn Iterator<Item = f64>, a: f64, b: f64| {
+        let mut v: Vec<f64> = lines.filter(|x| *x > a && *x < b).collect();
+        v.push(a);
+        v.push(b);
+        v.sort_by(f64::total_cmp);
+        v.dedup();
+        v
+    };
+    // The cell in θ: [acos z1, acos z0]; the grid's θ lines cut its upper-hemisphere part.
+    let (t0, t1) = (z1.clamp(-1.0, 1.0).acos(), z0.clamp(-1.0, 1.0).acos());
+    let thetas = cuts(&mut grid.theta.iter().copied().chain([FRAC_PI_2]), t0, t1);
+    let phis = cuts(&mut grid.phi.iter().copied(), p0, p1);
+    let mut sum = 0.0;
+    for t in thetas.windows(2) {
+        let (tc, th) = (0.5 * (t[0] + t[1]), 0.5 * (t[1] - t[0]));
+        for p in phis.windows(2) {
+            let (pc, ph) = (0.5 * (p[0] + p[1]), 0.5 * (p[1] - p[0]));
+            for &(x, wx) in rule {
+                let theta = tc + th * x;
+                let (sin, cos) = theta.sin_cos();
+                for &(y, wy) in rule {
+                    sum +=
+                        wx * wy * th * ph * sin * pdf(direction_from_cos_theta(cos, pc + ph * y));
+                }
+            }
+        }
+    }
+    sum
+}
+
 /// Expected counts per cell.
 fn expected_counts(model: &dyn Brdf, wo: DVec3, c: &Chi2Config, observed: &[u64]) -> Vec<f64> {
+    let grid = model.pdf_grid(wo);
     let n = c.samples as f64;
     let (dz, dp) = (2.0 / c.rows as f64, TAU / c.cols as f64);
     let pdf = |w: DVec3| {
@@ -202,7 +250,10 @@ fn expected_counts(model: &dyn Brdf, wo: DVec3, c: &Chi2Config, observed: &[u64]
             }
             let rough = n * probe * dz * dp;
             let tol = 0.01 * rough.max(1.0).sqrt() / n;
-            n * cell_probability(&pdf, z0, z1, p0, p1, tol)
+            match &grid {
+                Some(g) => n * cell_probability_on_grid(&pdf, g, z0, z1, p0, p1),
+                None => n * cell_probability(&pdf, z0, z1, p0, p1, tol),
+            }
         })
         .collect()
 }
@@ -215,10 +266,14 @@ pub fn chi2_test(model: &dyn Brdf, wo: DVec3, c: &Chi2Config) -> Chi2Outcome {
     let n = c.samples as f64;
     let threshold = 1.0 - (1.0 - c.significance).powf(1.0 / c.tests.max(1) as f64);
     let engine = IntegrationConfig::default().with_rel_tol(1e-10);
+    let pdf = |w: DVec3| model.pdf(w, wo);
+    let grid = model.pdf_grid(wo);
     let (pdf_integral, pdf_error) =
-        integrate_robust(&|w: DVec3| model.pdf(w, wo), Domain::Sphere, model.lobe(wo), &engine)
-            .map(|r| (r.value, r.error_estimate))
-            .unwrap_or((f64::NAN, 0.0));
+        integrate_on_grid_or(&pdf, Domain::Sphere, grid.as_ref(), &engine, || {
+            integrate_robust(&pdf, Domain::Sphere, model.lobe(wo), &engine)
+        })
+        .map(|r| (r.value, r.error_estimate))
+        .unwrap_or((f64::NAN, 0.0));
     // The failure bin needs N·(1 − ∫ pdf) to within a small fraction of its √E. When the engine
     // cannot promise that (a pdf with jumps across its panels, as a table's), the test is made
     // conditional on the number of successful draws: the cell counts are then multinomial with

@@ -123,9 +123,10 @@ pub fn energy_constant(
     };
     let fast = config.without_cross_check();
     let f = |t: f64, p: f64| {
-        albedo(brdf::geometry::spherical_direction(t, p), &fast).map(|r| (r.value, r.evaluations))
+        albedo(brdf::geometry::spherical_direction(t, p), &fast)
+            .map(|r| (r.value, r.evaluations, r.error_estimate))
     };
-    let s = search_max(&f, |v: &(f64, u64)| v.0, isotropic)?;
+    let s = search_max(&f, |v: &(f64, u64, f64)| v.0, |v| v.2, isotropic)?;
     let spent: u64 = s.scan.iter().map(|x| x.2.1).sum::<u64>() + s.best.1;
     let r = albedo(brdf::geometry::spherical_direction(s.theta_o, s.phi_o), config)?;
     Ok(Constant::from_integral(&r, s.theta_o, s.phi_o, spent + r.evaluations))

@@ -205,25 +205,94 @@ fn pdf_support_fails_where_the_sampler_cannot_go() {
 }
 
 /// The project's example table (data/models/phong10-table.ron, Phong n = 10 tabulated at
-/// 16×16×32): its sampler passes the chi-square test, its weights and support are consistent.
-/// (Its energy check is run by `brdfkit verify` and reported in the README; with kinks along
-/// every grid line it takes seconds, too long for a unit test.)
+/// 16×16×32): every check passes — the integrals (albedo, ∫ pdf, the chi-square cells) on the
+/// cells of the table's grid, which its kinks and its sampling density's jumps follow.
 #[test]
-fn the_example_table_passes_the_sampling_checks() {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/models/phong10-table.ron");
-    let table = brdf::spec::load_model(path).unwrap();
+fn the_example_table_passes_every_check() {
+    let table = example_table();
     let c = verify::chi2::Chi2Config { samples: 1_000_000, tests: 2, ..Default::default() };
     for theta in [20f64, 70.0] {
         let wo = brdf::geometry::spherical_direction(theta.to_radians(), 0.3);
         let r = verify::chi2::chi2_test(table.as_ref(), wo, &c);
         assert!(r.passed, "θo = {theta}: {r:?}");
+        // ∫ pdf is known to ~1e-15 on the grid: the test is not made conditional.
+        assert!(!r.conditional && (r.pdf_integral - 1.0).abs() < 1e-12, "{r:?}");
     }
-    for name in [
-        CheckName::SampleWeight,
-        CheckName::PdfSupport,
-        CheckName::Reciprocity,
-        CheckName::Positivity,
-    ] {
+    for name in CheckName::ALL {
         assert_passes(table.as_ref(), name);
     }
+}
+
+fn example_table() -> Box<dyn Brdf> {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/models/phong10-table.ron");
+    brdf::spec::load_model(path).unwrap()
+}
+
+/// A second method for the table's albedo: the adaptive engine in the local frame, which knows
+/// nothing of the grid, agrees with the grid integration within its own error estimate, and a
+/// constant table (a tabulated Lambertian) integrates to its albedo to rounding.
+#[test]
+fn the_table_albedo_on_its_grid_agrees_with_the_adaptive_engine() {
+    use verify::integrate::{Domain, IntegrationConfig, integrate};
+    let table = example_table();
+    let cfg = IntegrationConfig::default();
+    for theta in [35f64, 80.0] {
+        let wo = brdf::geometry::spherical_direction(theta.to_radians(), 0.0);
+        let grid = verify::albedo::albedo(table.as_ref(), theta.to_radians(), 0.0, &cfg).unwrap();
+        let g = |wi: DVec3| table.eval_cos(wi, wo)[0];
+        let local = IntegrationConfig { discover_peak: false, ..cfg };
+        let adaptive = integrate(&g, Domain::UpperHemisphere, None, &local).unwrap();
+        assert!(grid.converged && grid.error_estimate < 1e-12, "θo = {theta}: {grid:?}");
+        let diff = (grid.channels[0] - adaptive.value).abs();
+        assert!(
+            diff <= adaptive.error_estimate.max(1e-9),
+            "θo = {theta}: {grid:?} vs {adaptive:?}"
+        );
+    }
+    let albedo = Rgb::new(0.9, 0.5, 0.2);
+    let layout = brdf::models::table::Layout::Isotropic { theta_i: 7, theta_o: 5, delta_phi: 9 };
+    let lambert = brdf::Table::tabulate(&Lambertian::new(albedo).unwrap(), layout).unwrap();
+    for theta in [0f64, 50.0, 89.0] {
+        let a = verify::albedo::albedo(&lambert, theta.to_radians(), 1.0, &cfg).unwrap();
+        for c in 0..3 {
+            assert!((a.channels[c] - albedo[c]).abs() < 1e-14, "θo = {theta}: {a:?}");
+        }
+    }
+}
+
+/// The grid path fails what the adaptive path fails: a table whose pdf is tilted by ±2 % between
+/// the two halves φi < π and φi > π fails the chi-square test at 10⁶ samples (∫ pdf stays 1
+/// for wo in the plane φo = 0 of the tested directions, so the normalization check passes), and
+/// untilted it passes.
+#[test]
+fn a_table_with_a_wrong_pdf_fails_on_its_grid() {
+    let tilted = TiltedPdf { inner: example_table(), tilt: 0.02 };
+    let r = assert_fails(&tilted, CheckName::Sampling);
+    assert!(r.summary.contains("p ="), "{}", r.summary);
+    assert_passes(&tilted, CheckName::PdfNormalization);
+    let untilted = TiltedPdf { inner: example_table(), tilt: 0.0 };
+    assert_passes(&untilted, CheckName::Sampling);
+}
+
+/// A MERL file's sampler (a tabulated modified Phong, nearest bin) through the chi-square test
+/// on the cells of its sampling grid: it passes, with ∫ pdf known well enough that the test is
+/// not conditional; with its pdf tilted by ±2 % it fails.
+#[test]
+fn a_merl_sampler_passes_on_its_pdf_grid_and_a_tilted_one_fails() {
+    let model = ModifiedPhong::new(
+        Rgb::new(0.2, 0.15, 0.1),
+        Rgb::splat(0.5),
+        60.0,
+        PhongNormalization::Energy,
+    )
+    .unwrap();
+    let merl = brdf::measured::Merl::tabulate(&model).unwrap();
+    let c = verify::chi2::Chi2Config { samples: 1_000_000, tests: 2, ..Default::default() };
+    for theta in [10f64, 60.0] {
+        let wo = brdf::geometry::spherical_direction(theta.to_radians(), 0.0);
+        let r = verify::chi2::chi2_test(&merl, wo, &c);
+        assert!(r.passed && !r.conditional, "θo = {theta}: {r:?}");
+    }
+    let tilted = TiltedPdf { inner: Box::new(merl), tilt: 0.02 };
+    assert_fails(&tilted, CheckName::Sampling);
 }

@@ -73,7 +73,7 @@ use serde::{Deserialize, Serialize};
 use super::rusinkiewicz::{HalfDiff, directions, isotropic_angles, isotropic_cosines};
 use crate::models::table::{Layout, Table};
 use crate::warp::{cosine_hemisphere_pdf, sample_cosine_hemisphere};
-use crate::{Brdf, BrdfError, BrdfSample, Rgb};
+use crate::{Brdf, BrdfError, BrdfSample, IncidentGrid, Rgb};
 
 /// Number of θh bins.
 pub const THETA_H_BINS: usize = 90;
@@ -610,6 +610,12 @@ impl Brdf for Merl {
             }
             None => cosine_hemisphere_pdf(wi),
         }
+    }
+
+    /// The density is the sampling table's, mixed with a cosine: smooth between the table's
+    /// lines (the nearest-bin value itself jumps along curves that follow no such grid).
+    fn pdf_grid(&self, wo: DVec3) -> Option<IncidentGrid> {
+        self.sampling_table().and_then(|t| t.incident_grid(wo))
     }
 
     fn is_isotropic(&self) -> bool {

@@ -13,7 +13,7 @@ use serde::Serialize;
 use statrs::distribution::{ContinuousCDF, Normal};
 
 use super::CheckConfig;
-use crate::integrate::{Domain, integrate_robust};
+use crate::integrate::{Domain, integrate_on_grid_or, integrate_robust};
 use crate::report::{CheckName, CheckReport, Direction, Figures, NonFiniteValue};
 
 /// One outgoing direction of `pdf_normalization`.
@@ -61,7 +61,10 @@ pub fn check(model: &dyn Brdf, config: &CheckConfig) -> CheckReport {
     let mut non_finite = None;
     for (i, &wo) in wos.iter().enumerate() {
         let g = |wi: DVec3| model.pdf(wi, wo);
-        let r = match integrate_robust(&g, Domain::Sphere, model.lobe(wo), &config.integration) {
+        let (grid, cfg) = (model.pdf_grid(wo), &config.integration);
+        let r = match integrate_on_grid_or(&g, Domain::Sphere, grid.as_ref(), cfg, || {
+            integrate_robust(&g, Domain::Sphere, model.lobe(wo), cfg)
+        }) {
             Ok(r) => r,
             Err(e) => {
                 non_finite = Some(NonFiniteValue::new("pdf", e.direction, wo, e.value));

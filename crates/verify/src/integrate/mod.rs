@@ -26,17 +26,21 @@
 //! # Ok::<(), verify::integrate::NonFinite>(())
 //! ```
 
+mod gauss;
+mod grid;
 mod line;
 mod peak;
 mod sphere;
 mod trap;
 
+pub(crate) use gauss::six_point;
+pub use grid::integrate_grid;
 pub(crate) use line::integrate_line_until;
 pub use line::{LineEstimate, Rule, integrate_line, integrate_panels, support_panels};
 use line::{inside, integrate_panels_until};
 pub use trap::NonFinite;
 
-use brdf::LobeHint;
+use brdf::{IncidentGrid, LobeHint};
 use glam::DVec3;
 use rayon::prelude::*;
 use serde::Serialize;
@@ -52,6 +56,8 @@ pub enum Domain {
     Sphere,
     /// The directions with `w.z > 0` (2π sr).
     UpperHemisphere,
+    /// The directions with `w.z < 0` (2π sr).
+    LowerHemisphere,
 }
 
 impl Domain {
@@ -59,7 +65,7 @@ impl Domain {
     pub fn solid_angle(self) -> f64 {
         match self {
             Domain::Sphere => 4.0 * std::f64::consts::PI,
-            Domain::UpperHemisphere => std::f64::consts::TAU,
+            Domain::UpperHemisphere | Domain::LowerHemisphere => std::f64::consts::TAU,
         }
     }
 }
@@ -84,6 +90,8 @@ pub struct IntegrationConfig {
     /// The most integrand evaluations one pass may spend before it stops bisecting (the
     /// result is then marked `exhausted` and its error estimate says how good it is): kinks
     /// that no panel follows, as in interpolated tables, would otherwise cost without bound.
+    /// Panels already begun are finished, so a pass that never converges (nearest-bin
+    /// measured data) spends 5–100× this (see [`integrate`]'s outer and inner rules).
     pub max_evaluations: u64,
 }
 
@@ -178,6 +186,7 @@ where
     let regions: &[Region] = match domain {
         Domain::Sphere => &[Region::Upper, Region::Lower],
         Domain::UpperHemisphere => &[Region::Upper],
+        Domain::LowerHemisphere => &[Region::Lower],
     };
     let plan: Vec<(Region, Vec<f64>)> =
         regions.iter().map(|&r| (r, frame.alpha_breaks(r, width))).collect();
@@ -239,6 +248,43 @@ where
     let evaluations = first.evaluations + second.evaluations;
     let best = if second.error_estimate < first.error_estimate { second } else { first };
     Ok(Integral { evaluations, ..best })
+}
+
+/// ∫ g dω over `domain` on the cells of the model's [`IncidentGrid`] when it has one (the upper
+/// hemisphere by [`integrate_grid`], the lower one, where models are 0, by [`integrate`] in the
+/// local frame), and by `otherwise` when it has none.
+pub fn integrate_on_grid_or<F>(
+    g: &F,
+    domain: Domain,
+    grid: Option<&IncidentGrid>,
+    config: &IntegrationConfig,
+    otherwise: impl FnOnce() -> Result<Integral, NonFinite>,
+) -> Result<Integral, NonFinite>
+where
+    F: Fn(DVec3) -> f64 + Sync + ?Sized,
+{
+    let Some(grid) = grid else { return otherwise() };
+    let lower = || {
+        let local = IntegrationConfig { discover_peak: false, ..*config };
+        integrate(g, Domain::LowerHemisphere, None, &local)
+    };
+    match domain {
+        Domain::UpperHemisphere => integrate_grid(g, grid, config),
+        Domain::LowerHemisphere => lower(),
+        Domain::Sphere => {
+            let (u, l) = (integrate_grid(g, grid, config)?, lower()?);
+            Ok(Integral {
+                value: u.value + l.value,
+                error_estimate: u.error_estimate + l.error_estimate,
+                cross_check: Some(
+                    u.cross_check.unwrap_or(u.value) + l.cross_check.unwrap_or(l.value),
+                ),
+                evaluations: u.evaluations + l.evaluations,
+                converged: u.converged && l.converged,
+                exhausted: u.exhausted || l.exhausted,
+            })
+        }
+    }
 }
 
 /// 3-point Gauss–Legendre nodes and weights on [−1, 1].

@@ -27,6 +27,8 @@ pub(crate) fn discover<F: Fn(DVec3) -> f64 + ?Sized>(
     let n = match domain {
         Domain::Sphere => SCAN_POINTS,
         Domain::UpperHemisphere => SCAN_POINTS / 2,
+        // Below the horizon BRDFs and their densities are 0: nothing to look for.
+        Domain::LowerHemisphere => return None,
     };
     let upper = domain == Domain::UpperHemisphere;
     let (mut best, mut best_v, mut sum) = (DVec3::Z, 0.0f64, 0.0);
@@ -44,7 +46,7 @@ pub(crate) fn discover<F: Fn(DVec3) -> f64 + ?Sized>(
     }
     let spacing = (match domain {
         Domain::Sphere => 4.0 * PI,
-        Domain::UpperHemisphere => TAU,
+        Domain::UpperHemisphere | Domain::LowerHemisphere => TAU,
     } / n as f64)
         .sqrt();
     let (axis, peak) = refine(g, best, best_v, spacing, upper);

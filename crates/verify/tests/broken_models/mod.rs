@@ -247,3 +247,41 @@ impl Brdf for LobeOnlySampling {
 pub fn phong(n: f64, norm: PhongNormalization) -> Phong {
     Phong::new(n, Rgb::ONE, norm).unwrap()
 }
+
+/// A model (a table, in the tests) whose `pdf` is multiplied by `1 + tilt` where φi < π and
+/// by `1 − tilt` elsewhere, sampling untouched: ∫ pdf stays 1 for a sampler symmetric in φ,
+/// and the grid hints are forwarded, so the checks take their grid path.
+pub struct TiltedPdf {
+    /// The model.
+    pub inner: Box<dyn Brdf>,
+    /// The relative change of the density on each half.
+    pub tilt: f64,
+}
+
+impl Brdf for TiltedPdf {
+    fn name(&self) -> String {
+        format!("{} with pdf tilted by ±{}", self.inner.name(), self.tilt)
+    }
+    fn eval(&self, wi: DVec3, wo: DVec3) -> Rgb {
+        self.inner.eval(wi, wo)
+    }
+    fn sample(&self, wo: DVec3, u: DVec2) -> Option<BrdfSample> {
+        self.inner.sample(wo, u)
+    }
+    fn pdf(&self, wi: DVec3, wo: DVec3) -> f64 {
+        let sign = if wi.y >= 0.0 { 1.0 } else { -1.0 };
+        (1.0 + sign * self.tilt) * self.inner.pdf(wi, wo)
+    }
+    fn lobe(&self, wo: DVec3) -> Option<LobeHint> {
+        self.inner.lobe(wo)
+    }
+    fn incident_grid(&self, wo: DVec3) -> Option<brdf::IncidentGrid> {
+        self.inner.incident_grid(wo)
+    }
+    fn pdf_grid(&self, wo: DVec3) -> Option<brdf::IncidentGrid> {
+        self.inner.pdf_grid(wo)
+    }
+    fn is_isotropic(&self) -> bool {
+        self.inner.is_isotropic()
+    }
+}

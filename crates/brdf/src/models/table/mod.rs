@@ -114,7 +114,8 @@ pub use tabulate::Deviation;
 
 use self::grid::Grid;
 use self::sampling::Sampler;
-use crate::{Brdf, BrdfError, BrdfSample, Rgb};
+use crate::geometry::{azimuth, wrap_angle};
+use crate::{Brdf, BrdfError, BrdfSample, IncidentGrid, Rgb};
 
 /// The largest magnitude a table entry may have (10¹⁰⁰ sr⁻¹): far beyond any reflectance, and
 /// small enough that every sum of sampling weights stays finite.
@@ -350,6 +351,23 @@ impl Brdf for Table {
         let o = self.grid.locate_outgoing(wo);
         let i = self.grid.locate_incident(wi, wo);
         self.sampler.pdf(&i, &o, wi.z)
+    }
+
+    /// The table's θi nodes and its φi nodes (full layout) or φo + Δφ nodes (isotropic): the
+    /// interpolant and the sampling density are smooth inside each cell between them.
+    fn incident_grid(&self, wo: DVec3) -> Option<IncidentGrid> {
+        let theta_axis = self.grid.axis(0);
+        let theta = (0..theta_axis.nodes).map(|k| theta_axis.node(k)).collect();
+        let (phi_axis, offset) = if self.grid.layout.is_isotropic() {
+            // Δφ is measured from φo, with the azimuth convention φ(+z) = 0 of `delta_phi`.
+            (self.grid.axis(2), if wo.x == 0.0 && wo.y == 0.0 { 0.0 } else { azimuth(wo) })
+        } else {
+            (self.grid.axis(1), 0.0)
+        };
+        let mut phi: Vec<f64> =
+            (0..phi_axis.nodes).map(|k| wrap_angle(phi_axis.node(k) + offset)).collect();
+        phi.sort_by(f64::total_cmp);
+        Some(IncidentGrid { theta, phi })
     }
 
     fn is_isotropic(&self) -> bool {
