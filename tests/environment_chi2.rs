@@ -7,19 +7,23 @@
 //! `pdf`, Mitsuba's "sample function and pdf"); a light is such a distribution over the whole
 //! sphere, whatever `wo`, so a thin adapter is all it takes.
 //!
-//! One limit of that test, found here: a latitude–longitude map whose polar rows are lit has the
-//! density p(u, v)/(2π² sin θ), which grows as 1/sin θ towards the poles (integrably: it is the
-//! map's Jacobian). `verify` integrates the expected counts of its first and last bands in
-//! cos θ, where that singularity sits on the band's edge, about 30 % too high (row 0 of its 50
-//! bands: 119.7 expected per cell for the generated sky map against 91.3 by an exact
-//! integration in the map's own coordinates, where p(u, v) is piecewise constant; 88 observed),
-//! and rejects a correct sampler (p ≈ 5e-13). Maps are therefore tested here with black polar
-//! rows, where the density is bounded, and the generated map with lit poles by the exact,
-//! map-aligned test of the occlusion crate.
+//! A latitude–longitude map's density, p(u, v)/(2π² sin θ), jumps at every pixel edge and grows
+//! as 1/sin θ towards the poles (integrably: it is the map's Jacobian). On its own, `verify`'s
+//! adaptive engine integrated the expected counts of the first and last bands in cos θ, where
+//! that singularity sits on the band's edge, about 30 % too high (row 0 of its 50 bands: 119.7
+//! expected per cell for the generated sky map against 91.3 by an exact integration in the
+//! map's own coordinates; 88 observed) and rejected a correct sampler (p ≈ 5e-13). The adapter
+//! therefore gives the map's pixel edges as its [`Brdf::pdf_grid`]: `verify` then cuts every
+//! cell along them and integrates each piece in (θ, φ) with the Jacobian sin θ, where the
+//! map's density × sin θ is constant — exact, and a tenth of the time. The edges below the
+//! horizon are given too: the chi-square's cells use them (its lower-hemisphere cells are
+//! cut like the upper ones), while ∫ pdf over the sphere uses the grid above the horizon only
+//! (below it, the adaptive engine).
 
+use std::f64::consts::{PI, TAU};
 use std::path::PathBuf;
 
-use brdf::{Brdf, BrdfSample, LobeHint, Rgb};
+use brdf::{Brdf, BrdfSample, IncidentGrid, LobeHint, Rgb};
 use glam::{DVec2, DVec3};
 use occlusion::Light;
 use occlusion::environment::{LatLongMap, Sky, SkyParams, UniformCap, files};
@@ -64,6 +68,20 @@ impl Brdf for AsDistribution {
                 p * s.dome_radiance(wi).luminance() / s.radiance(wi).luminance()
             }
             _ => p,
+        }
+    }
+
+    /// A map's pixel edges (see the module docs), rows θ = πr/H and columns φ = 2πc/W.
+    fn pdf_grid(&self, _wo: DVec3) -> Option<IncidentGrid> {
+        match &self.light {
+            Light::Map(m) => {
+                let (w, h) = (m.width(), m.height());
+                Some(IncidentGrid {
+                    theta: (1..h).map(|r| PI * r as f64 / h as f64).collect(),
+                    phi: (1..w).map(|c| TAU * c as f64 / w as f64).collect(),
+                })
+            }
+            _ => None,
         }
     }
 
@@ -121,7 +139,7 @@ fn check(light: Light, bug: Bug) -> verify::chi2::Chi2Outcome {
     r
 }
 
-/// The map with its first and last rows black (a bounded density: see the module docs).
+/// The map with its first and last rows black.
 fn without_poles(m: &LatLongMap) -> LatLongMap {
     let (w, h) = (m.width(), m.height());
     let pixels = (m.pixels().iter().enumerate())
@@ -144,6 +162,9 @@ fn passes(light: Light) {
 
 #[test]
 fn the_data_map_sampler_passes_verify_s_chi_square_test() {
+    // Lit polar rows (the density's 1/sin θ singularity), and black ones (rows the sampler
+    // must never draw).
+    passes(Light::Map(data_map()));
     passes(Light::Map(without_poles(&data_map())));
 }
 
@@ -172,7 +193,7 @@ fn cap_samplers_pass_verify_s_chi_square_test() {
 
 #[test]
 fn verify_s_chi_square_rejects_a_map_pdf_without_its_jacobian() {
-    let r = check(Light::Map(without_poles(&data_map())), Bug::NoJacobian);
+    let r = check(Light::Map(data_map()), Bug::NoJacobian);
     assert!(!r.passed, "{r:?}");
 }
 
