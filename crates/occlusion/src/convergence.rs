@@ -11,7 +11,7 @@ use crate::environment::Light;
 use crate::error::OcclusionError;
 use crate::estimator::{Estimator, Integrand};
 use crate::query::Query;
-use crate::reference::{Reference, reference_under};
+use crate::reference::{NUMERICAL_RUNS, Reference, reference_with_runs};
 use crate::scene::{Scene, ShadingPoint};
 use crate::seed;
 
@@ -28,6 +28,9 @@ pub struct StudyConfig {
     pub max_distance: Option<f64>,
     /// The environment (`None`: uniform unit illumination, the notes' occlusion).
     pub light: Option<Arc<Light>>,
+    /// The Sobol runs of 2¹⁶ samples of a numerical reference, when there is no closed form
+    /// (default [`NUMERICAL_RUNS`]; fewer for smoke tests).
+    pub reference_runs: u32,
 }
 
 impl StudyConfig {
@@ -39,12 +42,19 @@ impl StudyConfig {
             seed,
             max_distance: None,
             light: None,
+            reference_runs: NUMERICAL_RUNS,
         }
     }
 
     fn check(&self) -> Result<(), OcclusionError> {
         if self.sample_counts.is_empty() {
             return Err(OcclusionError::Config("a study needs at least one sample count".into()));
+        }
+        if self.reference_runs < 2 {
+            return Err(OcclusionError::Config(format!(
+                "{} reference runs: a numerical reference needs at least 2",
+                self.reference_runs
+            )));
         }
         if self.runs < 2 {
             return Err(OcclusionError::Config(format!(
@@ -207,13 +217,14 @@ pub fn run_study(
             q.estimator.sequence.check_count(n)?;
         }
     }
-    let reference = reference_under(
+    let reference = reference_with_runs(
         scene,
         point,
         integrand,
         config.light.as_ref(),
         config.max_distance,
         config.seed,
+        config.reference_runs,
     )?;
     let m = config.runs;
     // One unit of work: (estimator, N, run).

@@ -360,6 +360,26 @@ pub fn reference_under(
     max_distance: Option<f64>,
     seed: u64,
 ) -> Result<Reference, OcclusionError> {
+    reference_with_runs(scene, point, integrand, light, max_distance, seed, NUMERICAL_RUNS)
+}
+
+/// As [`reference_under`], with `runs` (≥ 2) Sobol runs instead of [`NUMERICAL_RUNS`] for a
+/// numerical reference: fewer for smoke tests, whose reference need not be accurate; its
+/// standard error says how accurate it is.
+pub fn reference_with_runs(
+    scene: &Scene,
+    point: &ShadingPoint,
+    integrand: &Integrand,
+    light: Option<&Arc<Light>>,
+    max_distance: Option<f64>,
+    seed: u64,
+    runs: u32,
+) -> Result<Reference, OcclusionError> {
+    if runs < 2 {
+        return Err(OcclusionError::Config(format!(
+            "{runs} reference runs: a numerical reference needs at least 2 for its standard error"
+        )));
+    }
     if let Some(r) = closed_form_under(scene, point, integrand, light.map(|l| &**l), max_distance) {
         return Ok(r);
     }
@@ -371,21 +391,21 @@ pub fn reference_under(
         .with_max_distance(max_distance)?;
     // Runs in parallel, each keyed by its index and collected in order: the same value
     // whatever the number of threads.
-    let runs: Vec<f64> = (0..NUMERICAL_RUNS)
+    let estimates: Vec<f64> = (0..runs)
         .into_par_iter()
         .map(|r| {
             let key = seed::key(seed, &[0x5EF_E2E1CE, r as u64]);
             query.estimate(scene, point, SOBOL_MAX_SAMPLES, key).map(|v| v.mean())
         })
         .collect::<Result<_, _>>()?;
-    let m = runs.len() as f64;
-    let mean = runs.iter().sum::<f64>() / m;
-    let var = runs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (m - 1.0);
+    let m = estimates.len() as f64;
+    let mean = estimates.iter().sum::<f64>() / m;
+    let var = estimates.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (m - 1.0);
     Ok(Reference {
         value: mean,
         kind: ReferenceKind::Numerical {
             estimator: estimator.to_string(),
-            samples: NUMERICAL_RUNS as u64 * SOBOL_MAX_SAMPLES as u64,
+            samples: runs as u64 * SOBOL_MAX_SAMPLES as u64,
             std_error: (var / m).sqrt(),
         },
     })
@@ -394,6 +414,27 @@ pub fn reference_under(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_smaller_numerical_reference_says_how_small_it_is() {
+        // The wall's foot under the sky: no closed form, so the reference is numerical.
+        let wall = Scene::builtin("wall").unwrap();
+        let foot = wall.point("foot").unwrap();
+        let sky = Arc::new(Light::sky());
+        let r =
+            |runs| reference_with_runs(&wall, foot, &Integrand::Ambient, Some(&sky), None, 1, runs);
+        let (small, full) = (r(4).unwrap(), r(NUMERICAL_RUNS).unwrap());
+        let (
+            ReferenceKind::Numerical { samples: s4, std_error: e4, .. },
+            ReferenceKind::Numerical { samples: s64, .. },
+        ) = (&small.kind, &full.kind)
+        else {
+            panic!("numerical references expected: {small:?}, {full:?}");
+        };
+        assert_eq!((*s4, *s64), (4 << 16, 64 << 16));
+        assert!((small.value - full.value).abs() <= 4.0 * e4, "{small:?} vs {full:?}");
+        assert!(r(1).unwrap_err().to_string().contains("at least 2"));
+    }
 
     /// The values of ../shared/references/values.json, written here as the closed forms'
     /// published values (the test below checks the code against them).

@@ -218,7 +218,9 @@ pub(super) fn convergence(ctx: &Context) -> Result<Section, CliError> {
         let integrand = Integrand::Brdf(model(spec)?);
         for (light_name, light_file, light, _) in lights()? {
             let mut config = if ctx.quick {
-                StudyConfig::powers_of_two(8, 8, ctx.seed)
+                // A smoke test: a reference of 4 runs, not 64 (there is no closed form
+                // beside the sphere, and the reference would cost 30× the study).
+                StudyConfig { reference_runs: 4, ..StudyConfig::powers_of_two(8, 8, ctx.seed) }
             } else {
                 StudyConfig::powers_of_two(14, 32, ctx.seed)
             };
