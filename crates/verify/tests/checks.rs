@@ -115,6 +115,25 @@ fn energy_conservation_fails_on_an_over_unit_albedo_per_channel() {
     }
 }
 
+/// An albedo of exactly 1 whose integral cannot reach the tolerance (a jump across the panels
+/// and a small evaluation budget) is not passed: the check says it cannot show ρ ≤ 1, and that
+/// the integral did not converge.
+#[test]
+fn energy_conservation_does_not_pass_what_it_cannot_resolve() {
+    let m = SteppedLambertian;
+    let mut cfg = config();
+    cfg.integration.max_evaluations = 20_000;
+    let r = run_check(&m, CheckName::EnergyConservation, &cfg);
+    let Figures::Energy(f) = &r.figures else { panic!() };
+    assert!(!r.passed && !f.converged, "{}", r.summary);
+    assert!(
+        r.summary.starts_with("cannot show ρ ≤ 1") && r.summary.contains("not converged"),
+        "{}",
+        r.summary
+    );
+    assert!((f.max_albedo - 1.0).abs() <= f.error_estimate, "{}", r.summary);
+}
+
 #[test]
 fn nan_values_fail_every_pointwise_check_and_the_energy_check() {
     let m = NanCone { axis: brdf::geometry::spherical_direction(0.7, 0.2) };

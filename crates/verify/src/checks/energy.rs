@@ -42,6 +42,9 @@ pub struct EnergyFigures {
     pub albedo_at_max: [f64; 3],
     /// The integration error estimate of the maximum (cross-checked).
     pub error_estimate: f64,
+    /// Whether that integral met its target (false: it ran out of its evaluation budget, and
+    /// `error_estimate` is the engine's estimate of how far it got).
+    pub converged: bool,
     /// The check passes when `max_albedo + error_estimate ≤ 1 + tolerance`.
     pub tolerance: f64,
     /// The coarse scan the search started from.
@@ -68,6 +71,7 @@ pub fn check(model: &dyn Brdf, config: &CheckConfig) -> CheckReport {
                     argmax_phi_o_deg: f64::NAN,
                     albedo_at_max: [f64::NAN; 3],
                     error_estimate: f64::NAN,
+                    converged: false,
                     tolerance: tol,
                     scan: Vec::new(),
                     albedos_computed: 0,
@@ -79,15 +83,21 @@ pub fn check(model: &dyn Brdf, config: &CheckConfig) -> CheckReport {
             let max = m.at.max_channel();
             let passed = max + m.at.error_estimate <= 1.0 + tol;
             let (t, p) = (m.at.theta_o.to_degrees(), m.at.phi_o.to_degrees());
+            let error = m.at.error_estimate;
+            // A result that ran out of its evaluation budget says so: its ± is the engine's
+            // estimate, not a target it met.
+            let converged = if m.at.converged { "" } else { ", not converged" };
             let summary = if passed {
                 format!(
-                    "max albedo {max:.10} at θo = {t:.4}°, φo = {p:.2}° (± {:.1e})",
-                    m.at.error_estimate
+                    "max albedo {max:.10} at θo = {t:.4}°, φo = {p:.2}° (± {error:.1e}{converged})"
+                )
+            } else if max > 1.0 + tol {
+                format!(
+                    "gains energy: max albedo {max:.10} > 1 at θo = {t:.4}°, φo = {p:.2}° (± {error:.1e}{converged})"
                 )
             } else {
                 format!(
-                    "gains energy: max albedo {max:.10} > 1 at θo = {t:.4}°, φo = {p:.2}° (± {:.1e})",
-                    m.at.error_estimate
+                    "cannot show ρ ≤ 1: max albedo {max:.10} ± {error:.1e}{converged} at θo = {t:.4}°, φo = {p:.2}° reaches past 1 + {tol:.0e}"
                 )
             };
             CheckReport {
@@ -100,6 +110,7 @@ pub fn check(model: &dyn Brdf, config: &CheckConfig) -> CheckReport {
                     argmax_phi_o_deg: p,
                     albedo_at_max: m.at.channels,
                     error_estimate: m.at.error_estimate,
+                    converged: m.at.converged,
                     tolerance: tol,
                     scan: m.scan.iter().map(AlbedoPoint::from).collect(),
                     albedos_computed: m.albedos_computed,

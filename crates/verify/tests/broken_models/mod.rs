@@ -285,3 +285,30 @@ impl Brdf for TiltedPdf {
         self.inner.is_isotropic()
     }
 }
+
+/// f = (1 ± ½)/π on the two halves of the incident hemisphere cut by a vertical plane: albedo exactly 1 for
+/// every wo (the halves contribute ¾ and ¼), with a jump across the panels that is not an edge
+/// of the support (so no panel is cut there). Used for the energy check's unresolved case.
+pub struct SteppedLambertian;
+
+impl Brdf for SteppedLambertian {
+    fn name(&self) -> String {
+        "stepped Lambertian".into()
+    }
+    fn eval(&self, wi: DVec3, wo: DVec3) -> Rgb {
+        if wi.z <= 0.0 || wo.z <= 0.0 {
+            return Rgb::ZERO;
+        }
+        // The plane through the normal at azimuth 0.37 rad: no panel edge of either frame.
+        let side = wi.y * 0.37f64.cos() - wi.x * 0.37f64.sin();
+        Rgb::splat(if side > 0.0 { 1.5 / PI } else { 0.5 / PI })
+    }
+    fn sample(&self, wo: DVec3, u: DVec2) -> Option<BrdfSample> {
+        let wi = sample_cosine_hemisphere(u);
+        let pdf = cosine_hemisphere_pdf(wi);
+        Some(BrdfSample { wi, pdf, weight: self.eval(wi, wo) * (wi.z / pdf) })
+    }
+    fn pdf(&self, wi: DVec3, _wo: DVec3) -> f64 {
+        cosine_hemisphere_pdf(wi)
+    }
+}
