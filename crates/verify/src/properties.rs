@@ -311,7 +311,9 @@ pub fn assert_property(result: Result<(), String>) {
 /// Gives a model the whole property suite: a module `$name` of `#[test]`s — `positivity`,
 /// `reciprocity`, `finite_values`, `sample_consistency`, `pdf_support`, `energy`.
 ///
-/// ```ignore
+/// ```
+/// // In a test file or a `#[cfg(test)]` module; the generated module is itself
+/// // `#[cfg(test)]`, so outside tests (as in this doc example) it expands to nothing.
 /// verify::brdf_property_tests!(lambertian, brdf::Lambertian::new(brdf::Rgb::splat(0.8)).unwrap());
 /// ```
 ///
