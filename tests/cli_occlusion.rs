@@ -229,4 +229,17 @@ fn reproduce_quick_writes_every_figure_and_an_index() {
     for needle in ["Experiment 1", "Experiment 2", "N = 1", "image grid"] {
         assert!(index.contains(needle), "{needle}");
     }
+    // The verify sections: the constants match their closed forms to the 1e-10, and
+    // the verdicts of the built-in models are the predicted ones.
+    let csv = std::fs::read_to_string(dir.path().join("normalization.csv")).unwrap();
+    let rows: Vec<&str> = csv.lines().skip(1).collect();
+    assert_eq!(rows.len(), 25, "{csv}");
+    for row in rows {
+        let difference: f64 = row.split(',').nth(6).unwrap().parse().unwrap();
+        assert!(difference <= 1e-10, "{row}");
+    }
+    assert!(index.contains("every verdict is the one the notes predict"), "{index}");
+    let verdicts = std::fs::read_to_string(dir.path().join("verification.md")).unwrap();
+    assert!(verdicts.contains("**FAIL**: not reciprocal"), "{verdicts}");
+    assert!(verdicts.contains("**FAIL**: gains energy: max albedo 1.0833333333"), "{verdicts}");
 }

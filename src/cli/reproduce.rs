@@ -13,6 +13,8 @@ use occlusion::{
     Estimator, Integrand, Query, RenderConfig, Scene, Sequence, StudyConfig, Technique,
 };
 
+mod verdicts;
+
 use super::CliError;
 use super::converge::{study_json, study_with_progress, write_plots};
 use super::render::{render_with_progress, write_image};
@@ -65,6 +67,8 @@ const SECTIONS: &[(&str, SectionFn)] = &[
     ("RO convergence", ro_convergence),
     ("RO image grid", ro_grid),
     ("BRDF-weighted occlusion", brdf_images),
+    ("normalization constants", verdicts::normalization_table),
+    ("verification reports", verdicts::verification_reports),
 ];
 
 fn study_config(ctx: &Context) -> StudyConfig {

@@ -65,6 +65,26 @@ pub struct LineChart {
     pub notes: Vec<String>,
 }
 
+/// A tick value in at most four significant digits: plain between 10⁻³ and 10⁵, `1.5e-10`
+/// outside (plotters' default prints log-axis ticks as `1.0000000000000002e-10`).
+fn tick_label(v: f64) -> String {
+    let trim = |m: String| {
+        if m.contains('.') { m.trim_end_matches('0').trim_end_matches('.').to_string() } else { m }
+    };
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    if (1e-3..1e5).contains(&v.abs()) {
+        let decimals = (3 - v.abs().log10().floor() as i32).clamp(0, 6) as usize;
+        return trim(format!("{v:.decimals$}"));
+    }
+    let s = format!("{v:.3e}");
+    match s.split_once('e') {
+        Some((mantissa, exponent)) => format!("{}e{exponent}", trim(mantissa.to_string())),
+        None => s,
+    }
+}
+
 impl LineChart {
     /// An empty chart with linear axes.
     pub fn new(
@@ -153,6 +173,8 @@ impl LineChart {
             .y_desc(self.y_label.as_str())
             .label_style((FONT_FAMILY, 14))
             .axis_desc_style((FONT_FAMILY, 16))
+            .x_label_formatter(&|v| tick_label(*v))
+            .y_label_formatter(&|v| tick_label(*v))
             .draw()
             .map_err(|e| err(&e))?;
         let keep = |p: &&(f64, f64)| {
@@ -225,6 +247,18 @@ impl Figure for LineChart {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn tick_labels_are_short() {
+        assert_eq!(tick_label(1.000_000_000_000_000_2e-10), "1e-10");
+        assert_eq!(tick_label(2.5e-14), "2.5e-14");
+        assert_eq!(tick_label(1e5), "1e5");
+        assert_eq!(tick_label(10000.0), "10000");
+        assert_eq!(tick_label(0.5), "0.5");
+        assert_eq!(tick_label(0.001_25), "0.00125");
+        assert_eq!(tick_label(-3.0), "-3");
+        assert_eq!(tick_label(0.0), "0");
+    }
 
     fn chart() -> LineChart {
         LineChart::new("RMSE versus N", "N", "RMSE")

@@ -268,6 +268,15 @@ fn the_table_albedo_on_its_grid_agrees_with_the_adaptive_engine() {
             "θo = {theta}: {grid:?} vs {adaptive:?}"
         );
     }
+    // Phong n = 10, (n+2)/(2π), on 16 θ nodes: at θo = 0 the table is the linear interpolant
+    // of C·cos¹⁰θi between the nodes, whose albedo 2π∫ f cos θ sin θ dθ = 1.0072392700341 was
+    // computed independently (midpoint rule on 2·10⁵ panels, in Python): interpolation gains
+    // 0.72 % of energy.
+    let phong = brdf::Phong::new(10.0, Rgb::ONE, PhongNormalization::Energy).unwrap();
+    let layout = brdf::models::table::Layout::Isotropic { theta_i: 16, theta_o: 16, delta_phi: 32 };
+    let table = brdf::Table::tabulate(&phong, layout).unwrap();
+    let a = verify::albedo::albedo(&table, 0.0, 0.0, &cfg).unwrap();
+    assert!((a.channels[0] - 1.007_239_270_034_1).abs() < 1e-9, "{a:?}");
     let albedo = Rgb::new(0.9, 0.5, 0.2);
     let layout = brdf::models::table::Layout::Isotropic { theta_i: 7, theta_o: 5, delta_phi: 9 };
     let lambert = brdf::Table::tabulate(&Lambertian::new(albedo).unwrap(), layout).unwrap();
