@@ -7,12 +7,16 @@
 //! - **Expected counts** are N·∫_cell pdf dω, integrated per cell in (cos θ, φ) — where
 //!   dω = d cos θ dφ — by adaptive Clenshaw–Curtis to an absolute error of 1 % of the
 //!   statistical fluctuation √E of the cell's count, so the integration gets more accurate as
-//!   N grows. Mitsuba's fixed 4×4 trapezoid points per cell reject correct Beckmann and GGX
+//!   N grows. A model whose density is smooth between the lines of a grid
+//!   ([`Brdf::pdf_grid`]: tables, the MERL sampler) has each cell cut along those lines and
+//!   every piece integrated in (θ, φ) by a 6×6 Gauss rule, exact for its piecewise-constant
+//!   density; ∫ pdf then comes from the grid integration too (to ~1e-15).
+//!   Mitsuba's fixed 4×4 trapezoid points per cell reject correct Beckmann and GGX
 //!   samplers at 10⁷ samples (measured for this project); a relative error δ per cell adds
 //!   about δ²·N to the statistic, which this tolerance keeps far below its spread √(2·dof).
 //!   The failure bin's expectation is N·(1 − ∫_{S²} pdf) from the integration engine; when the
 //!   engine's error on ∫ pdf is not below a tenth of that bin's √E (pdfs with jumps across its
-//!   panels, such as a table's), the test is conditional on the number of successful draws
+//!   panels and no grid hint), the test is conditional on the number of successful draws
 //!   (cells only, expected counts scaled to it) and says so (`conditional`).
 //! - **Pooling.** Bins with expected count < 5 are pooled (smallest first) into one bin.
 //! - **Verdict.** p = P(χ²_dof > statistic) from the chi-square survival function (statrs);
