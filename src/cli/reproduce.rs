@@ -14,6 +14,7 @@ use occlusion::{
 };
 
 mod environment;
+mod verdicts;
 
 use super::CliError;
 use super::converge::{study_json, study_with_progress, write_plots};
@@ -69,6 +70,8 @@ const SECTIONS: &[(&str, SectionFn)] = &[
     ("BRDF-weighted occlusion", brdf_images),
     ("environment lighting: the MIS figure", environment::mis_grid),
     ("environment lighting: convergence", environment::convergence),
+    ("normalization constants", verdicts::normalization_table),
+    ("verification reports", verdicts::verification_reports),
 ];
 
 fn study_config(ctx: &Context) -> StudyConfig {

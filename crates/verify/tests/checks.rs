@@ -115,6 +115,25 @@ fn energy_conservation_fails_on_an_over_unit_albedo_per_channel() {
     }
 }
 
+/// An albedo of exactly 1 whose integral cannot reach the tolerance (a jump across the panels
+/// and a small evaluation budget) is not passed: the check says it cannot show ρ ≤ 1, and that
+/// the integral did not converge.
+#[test]
+fn energy_conservation_does_not_pass_what_it_cannot_resolve() {
+    let m = SteppedLambertian;
+    let mut cfg = config();
+    cfg.integration.max_evaluations = 20_000;
+    let r = run_check(&m, CheckName::EnergyConservation, &cfg);
+    let Figures::Energy(f) = &r.figures else { panic!() };
+    assert!(!r.passed && !f.converged, "{}", r.summary);
+    assert!(
+        r.summary.starts_with("cannot show ρ ≤ 1") && r.summary.contains("not converged"),
+        "{}",
+        r.summary
+    );
+    assert!((f.max_albedo - 1.0).abs() <= f.error_estimate, "{}", r.summary);
+}
+
 #[test]
 fn nan_values_fail_every_pointwise_check_and_the_energy_check() {
     let m = NanCone { axis: brdf::geometry::spherical_direction(0.7, 0.2) };
@@ -249,6 +268,15 @@ fn the_table_albedo_on_its_grid_agrees_with_the_adaptive_engine() {
             "θo = {theta}: {grid:?} vs {adaptive:?}"
         );
     }
+    // Phong n = 10, (n+2)/(2π), on 16 θ nodes: at θo = 0 the table is the linear interpolant
+    // of C·cos¹⁰θi between the nodes, whose albedo 2π∫ f cos θ sin θ dθ = 1.0072392700341 was
+    // computed independently (midpoint rule on 2·10⁵ panels, in Python): interpolation gains
+    // 0.72 % of energy.
+    let phong = brdf::Phong::new(10.0, Rgb::ONE, PhongNormalization::Energy).unwrap();
+    let layout = brdf::models::table::Layout::Isotropic { theta_i: 16, theta_o: 16, delta_phi: 32 };
+    let table = brdf::Table::tabulate(&phong, layout).unwrap();
+    let a = verify::albedo::albedo(&table, 0.0, 0.0, &cfg).unwrap();
+    assert!((a.channels[0] - 1.007_239_270_034_1).abs() < 1e-9, "{a:?}");
     let albedo = Rgb::new(0.9, 0.5, 0.2);
     let layout = brdf::models::table::Layout::Isotropic { theta_i: 7, theta_o: 5, delta_phi: 9 };
     let lambert = brdf::Table::tabulate(&Lambertian::new(albedo).unwrap(), layout).unwrap();
