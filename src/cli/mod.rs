@@ -5,6 +5,7 @@ pub mod args;
 mod chi2;
 mod converge;
 mod convert;
+mod envmap;
 mod eval;
 mod normalize;
 mod progress;
@@ -41,6 +42,7 @@ enum Command {
     Chi2(chi2::Chi2Args),
     Render(render::RenderArgs),
     Converge(converge::ConvergeArgs),
+    Envmap(envmap::EnvmapArgs),
     Reproduce(reproduce::ReproduceArgs),
 }
 
@@ -57,6 +59,7 @@ pub fn run(cli: Cli) -> Result<ExitCode, CliError> {
         Command::Chi2(a) => chi2::run(a),
         Command::Render(a) => render::run(a),
         Command::Converge(a) => converge::run(a),
+        Command::Envmap(a) => envmap::run(a),
         Command::Reproduce(a) => reproduce::run(a),
     }
 }

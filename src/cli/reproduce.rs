@@ -13,6 +13,7 @@ use occlusion::{
     Estimator, Integrand, Query, RenderConfig, Scene, Sequence, StudyConfig, Technique,
 };
 
+mod environment;
 mod verdicts;
 
 use super::CliError;
@@ -67,6 +68,8 @@ const SECTIONS: &[(&str, SectionFn)] = &[
     ("RO convergence", ro_convergence),
     ("RO image grid", ro_grid),
     ("BRDF-weighted occlusion", brdf_images),
+    ("environment lighting: the MIS figure", environment::mis_grid),
+    ("environment lighting: convergence", environment::convergence),
     ("normalization constants", verdicts::normalization_table),
     ("verification reports", verdicts::verification_reports),
 ];
