@@ -111,11 +111,13 @@ impl LobeHint {
 }
 
 /// Circles of constant θi and meridians of constant φi (local frame) that cut the incident
-/// hemisphere into cells inside each of which a model is smooth (see
-/// [`Brdf::incident_grid`]).
+/// hemisphere (or, for a density over the whole sphere, the sphere) into cells inside each of
+/// which a model is smooth (see [`Brdf::incident_grid`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct IncidentGrid {
-    /// Polar angles in [0, π/2], ascending (0 and π/2 may be omitted: they are always lines).
+    /// Polar angles in [0, π], ascending (0 and π/2 may be omitted: they are always lines).
+    /// BRDFs need only [0, π/2]; densities over the whole sphere (environment maps) give lines
+    /// below the horizon too, which hemisphere integrators ignore.
     pub theta: Vec<f64>,
     /// Azimuths in [0, 2π), ascending (the meridian φ = 0 is always a line).
     pub phi: Vec<f64>,
