@@ -1,45 +1,68 @@
-//! Triangle meshes, loaded from Wavefront OBJ (`tobj`) and traced through a compressed wide
-//! BVH (`obvhs`'s CWBVH: Ylitie, Karras & Laine, "Efficient Incoherent Ray Traversal on GPUs
-//! Through Compressed Wide BVHs", HPG 2017, built with PLOC, Meister & Bittner 2018).
+//! Triangle meshes, loaded from Wavefront OBJ (`tobj`) and traced through a four-wide BVH
+//! ([`bvh`]: built by obvhs — PLOC, reinsertion, SAH leaf collapse — and traversed by our own
+//! code).
 //!
-//! The BVH is f32, since that is what obvhs works in: its boxes are the triangles' f64 bounds
-//! rounded outwards and padded by [`BOX_PADDING`] (relative), so that the f32 traversal of a
-//! ray converted at that boundary never skips a triangle the f64 ray meets. The ray/triangle
-//! test itself is f64 and watertight (Woop, Benthin & Wald, "Watertight Ray/Triangle
-//! Intersection", JCGT 2(1), 2013): a ray through an edge shared by two triangles hits at least
-//! one of them, so no shadow ray leaks through the seams of a closed mesh. Self-intersection is
+//! The vertices and the ray/triangle test are f64; the test is watertight (Woop, Benthin &
+//! Wald, "Watertight Ray/Triangle Intersection", JCGT 2(1), 2013; [`watertight`]): a ray through
+//! an edge shared by two triangles hits at least one of them, so no shadow ray leaks through the
+//! seams of a closed mesh. The BVH boxes are f32: the triangles' f64 bounds padded by
+//! [`BOX_PADDING`] (relative) and rounded outwards, and the f64 ray is converted with outward
+//! rounding so that the f32 box tests never skip a box the f64 ray meets (the argument is in
+//! [`bvh`]). Shadow rays stop at the first triangle hit in `(tmin, tmax)`. Self-intersection is
 //! the caller's concern: shadow rays leaving a mesh surface start at an offset of
 //! [`MESH_RAY_OFFSET`] (relative) along the normal.
 
+mod bvh;
+mod watertight;
+
 use std::path::Path;
-use std::time::Duration;
 
-use glam::{DVec3, Vec3A};
-use obvhs::BvhBuildParams;
+use glam::DVec3;
 use obvhs::aabb::Aabb;
-use obvhs::cwbvh::CwBvh;
-use obvhs::cwbvh::builder::build_cwbvh;
-use obvhs::ray::{Ray as BvhRay, RayHit};
 
+use self::bvh::{BoxRay, Visit, WideBvh, round_down, round_up};
+use self::watertight::WatertightRay;
 use crate::shapes::{Ray, ShapeHit};
 
-/// The relative offset along the normal for rays that leave a mesh surface: f32 triangles place
-/// their hit points within a few ulps (≈ 1e-7 relative) of the true surface, so 1e-4 relative
-/// to the scale of the coordinates clears them with a wide margin.
+/// The relative offset along the normal for rays that leave a mesh surface. The triangle test
+/// is f64, so a hit point is within a few f64 ulps of the surface and a much smaller offset would
+/// do; 1e-4 relative to the scale of the coordinates is kept as a wide margin for meshes whose
+/// shading normals or vertex positions were themselves rounded (OBJ files are text, often in
+/// single precision).
 pub const MESH_RAY_OFFSET: f64 = 1e-4;
 
-/// The relative padding of the f32 bounding boxes (≈ 8 f32 ulps), which absorbs the rounding of
-/// ray origins and directions to f32 in the traversal.
+/// The relative padding (of the largest absolute coordinate, plus one) of the BVH boxes. The f32
+/// conversion needs none (it rounds outwards); the padding absorbs the rounding of the f64
+/// triangle test, which can report a hit a few ulps of the coordinates outside the exact
+/// triangle — ~ε·D²/ℓ for a triangle of size ℓ at distance D from the ray origin.
 pub const BOX_PADDING: f64 = 1e-6;
+
+/// The number of children of a BVH node.
+const WIDTH: usize = 8;
+/// The most triangles in a BVH leaf (the SAH collapse decides, up to this).
+const MAX_LEAF: u32 = 4;
+/// The cost of a node test relative to a triangle test, for the SAH leaf collapse.
+const TRAVERSAL_COST: f32 = 1.0;
 
 /// A triangle mesh with its BVH.
 #[derive(Clone, Debug)]
 pub struct TriangleMesh {
-    bvh: CwBvh,
+    bvh: WideBvh<WIDTH>,
+    /// The vertices in BVH order (f64).
+    vertices: Vec<[DVec3; 3]>,
     /// The unit geometric normals in the same order (f64).
     normals: Vec<DVec3>,
-    /// The vertices in the same order (f64).
-    vertices: Vec<[DVec3; 3]>,
+    /// The largest absolute coordinate of a vertex.
+    extent: f64,
+}
+
+/// The work one query did: nodes and triangles tested.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct TraversalCost {
+    /// BVH nodes tested (each tests the boxes of its children, up to eight).
+    pub nodes: usize,
+    /// Ray/triangle tests.
+    pub triangles: usize,
 }
 
 /// What is wrong with a set of triangles.
@@ -63,22 +86,21 @@ impl TriangleMesh {
         if kept.is_empty() {
             return Err(MeshDefect("no triangle with a non-zero area".into()));
         }
-        let scale = kept.iter().flatten().map(|v| v.abs().max_element()).fold(0.0, f64::max);
-        let pad = BOX_PADDING * (1.0 + scale);
+        let extent = kept.iter().flatten().map(|v| v.abs().max_element()).fold(0.0, f64::max);
+        let pad = BOX_PADDING * (1.0 + extent);
         let boxes: Vec<Aabb> = kept
             .iter()
             .map(|t| {
                 let lo = t[0].min(t[1]).min(t[2]) - pad;
                 let hi = t[0].max(t[1]).max(t[2]) + pad;
-                Aabb::new(round_down(lo), round_up(hi))
+                Aabb::new(lo.to_array().map(round_down).into(), hi.to_array().map(round_up).into())
             })
             .collect();
-        let bvh = build_cwbvh(&boxes, BvhBuildParams::medium_build(), &mut Duration::default());
-        let vertices: Vec<[DVec3; 3]> =
-            bvh.primitive_indices.iter().map(|&i| kept[i as usize]).collect();
+        let (bvh, order) = WideBvh::build(&boxes, MAX_LEAF, TRAVERSAL_COST);
+        let vertices: Vec<[DVec3; 3]> = order.iter().map(|&i| kept[i as usize]).collect();
         let normals =
             vertices.iter().map(|t| (t[1] - t[0]).cross(t[2] - t[0]).normalize()).collect();
-        Ok(TriangleMesh { bvh, normals, vertices })
+        Ok(TriangleMesh { bvh, vertices, normals, extent })
     }
 
     /// Loads the triangles of every object of an OBJ file (faces are triangulated), scaled by
@@ -141,46 +163,96 @@ impl TriangleMesh {
         &self.vertices
     }
 
-    fn bvh_ray(ray: &Ray) -> Option<BvhRay> {
-        // −0.0 components become +0.0: obvhs takes the octant from `d < 0` but the inverse
-        // direction from the sign bit, and a ray with a −0.0 component would miss every box.
-        let d = ray.dir.map(|c| if c == 0.0 { 0.0 } else { c }).as_vec3a();
-        let o: Vec3A = ray.origin.as_vec3a();
-        (o.is_finite() && d.is_finite() && d != Vec3A::ZERO).then(|| {
-            // The f32 interval is widened by the padding's worth so that it contains the f64 one.
-            let tmax =
-                if ray.tmax.is_finite() { (ray.tmax * (1.0 + 1e-6)) as f32 } else { f32::INFINITY };
-            BvhRay::new(o, d, 0.0, tmax)
-        })
+    /// The number of BVH nodes.
+    pub fn node_count(&self) -> usize {
+        self.bvh.node_count()
+    }
+
+    /// How a query is answered: `None` when the ray can hit nothing (non-finite or zero
+    /// direction, non-finite origin, empty or NaN interval), else the watertight ray and, when
+    /// the BVH's conversion is conservative for it, the box ray (else every triangle is tested).
+    #[inline]
+    fn prepare(&self, ray: &Ray) -> Option<(WatertightRay, Option<BoxRay>)> {
+        let usable = ray.origin.is_finite()
+            && ray.dir.is_finite()
+            && ray.dir != DVec3::ZERO
+            && ray.tmin < ray.tmax;
+        if !usable {
+            return None;
+        }
+        let boxes = BoxRay::usable(ray.origin, ray.dir, ray.tmin, self.extent)
+            .then(|| BoxRay::new(ray.origin, ray.dir, ray.tmin, ray.tmax));
+        Some((WatertightRay::new(ray), boxes))
     }
 
     /// True when the ray meets a triangle at some `t ∈ (tmin, tmax)` (stops at the first hit).
     #[inline]
     pub fn hits(&self, ray: &Ray) -> bool {
-        let Some(r) = Self::bvh_ray(ray) else { return false };
-        let w = WatertightRay::new(ray);
+        self.any_hit(ray, || {}, |_| {})
+    }
+
+    /// [`TriangleMesh::hits`], adding the work it did to `cost`.
+    pub fn hits_counting(&self, ray: &Ray, cost: &mut TraversalCost) -> bool {
+        let (mut nodes, mut triangles) = (0, 0);
+        let hit = self.any_hit(ray, || nodes += 1, |n| triangles += n);
+        cost.nodes += nodes;
+        cost.triangles += triangles;
+        hit
+    }
+
+    /// The shadow-ray query; `node` is called for each node tested, `triangles` with the number
+    /// of triangles of each leaf tested.
+    #[inline(always)]
+    fn any_hit(&self, ray: &Ray, node: impl FnMut(), mut triangles: impl FnMut(usize)) -> bool {
+        let Some((w, boxes)) = self.prepare(ray) else { return false };
+        let (tmin, tmax) = (ray.tmin, ray.tmax);
         let vertices = &self.vertices;
-        !self.bvh.ray_traverse_miss(r, |_, id| match w.intersect(&vertices[id]) {
-            Some(t) if t > ray.tmin && t < ray.tmax => 0.0,
-            _ => f32::INFINITY,
+        let Some(b) = boxes else {
+            triangles(vertices.len());
+            return vertices.iter().any(|t| w.hit_within(t, tmin, tmax).is_some());
+        };
+        self.bvh.traverse(&b, node, |range, _| {
+            triangles(range.len());
+            match vertices[range].iter().any(|t| w.hit_within(t, tmin, tmax).is_some()) {
+                true => Visit::Stop,
+                false => Visit::Continue,
+            }
         })
     }
 
     /// The nearest intersection with `t ∈ (tmin, tmax)` and the triangle's geometric normal.
     pub fn intersect(&self, ray: &Ray) -> Option<ShapeHit> {
-        let r = Self::bvh_ray(ray)?;
-        let w = WatertightRay::new(ray);
+        let (w, boxes) = self.prepare(ray)?;
+        let tmin = ray.tmin;
         let vertices = &self.vertices;
-        let mut best: Option<(f64, usize)> = None;
-        let mut hit = RayHit::none();
-        self.bvh.ray_traverse(r, &mut hit, |_, id| match w.intersect(&vertices[id]) {
-            Some(t) if t > ray.tmin && t < ray.tmax && best.is_none_or(|b| t < b.0) => {
-                best = Some((t, id));
-                // Rounded up, so that the traversal never prunes a nearer f64 hit.
-                (t * (1.0 + 1e-6)) as f32
+        // The nearest hit so far among `range`, given the best one before.
+        let nearest = |range: std::ops::Range<usize>, mut best: Option<(f64, usize)>| {
+            for i in range {
+                let tmax = best.map_or(ray.tmax, |b| b.0);
+                if let Some(t) = w.hit_within(&vertices[i], tmin, tmax) {
+                    best = Some((t, i));
+                }
             }
-            _ => f32::INFINITY,
-        });
+            best
+        };
+        let mut best = None;
+        match boxes {
+            Some(b) => {
+                self.bvh.traverse(
+                    &b,
+                    || {},
+                    |range, bound| {
+                        best = nearest(range, best);
+                        if let Some((t, _)) = best {
+                            // Rounded up: the traversal never prunes a box holding a nearer hit.
+                            *bound = round_up(t);
+                        }
+                        Visit::Continue
+                    },
+                );
+            }
+            None => best = nearest(0..vertices.len(), None),
+        }
         best.map(|(t, id)| ShapeHit { t, normal: self.normals[id] })
     }
 
@@ -195,79 +267,7 @@ impl TriangleMesh {
 
     /// The largest absolute coordinate of a vertex (the scale for ray offsets).
     pub fn extent(&self) -> f64 {
-        self.vertices.iter().flatten().map(|v| v.abs().max_element()).fold(0.0, f64::max)
-    }
-}
-
-/// The largest f32 not above each component.
-fn round_down(v: DVec3) -> Vec3A {
-    let f = |x: f64| {
-        let y = x as f32;
-        if (y as f64) > x { y.next_down() } else { y }
-    };
-    Vec3A::new(f(v.x), f(v.y), f(v.z))
-}
-
-/// The smallest f32 not below each component.
-fn round_up(v: DVec3) -> Vec3A {
-    let f = |x: f64| {
-        let y = x as f32;
-        if (y as f64) < x { y.next_up() } else { y }
-    };
-    Vec3A::new(f(v.x), f(v.y), f(v.z))
-}
-
-/// A ray prepared for the watertight test of Woop, Benthin & Wald (2013): the axes permuted so
-/// that the dominant direction component is z, and the shear that maps the direction to +z.
-struct WatertightRay {
-    origin: DVec3,
-    k: [usize; 3],
-    shear: DVec3,
-}
-
-impl WatertightRay {
-    fn new(ray: &Ray) -> WatertightRay {
-        let d = ray.dir;
-        let a = d.abs();
-        let kz = if a.x > a.y {
-            if a.x > a.z { 0 } else { 2 }
-        } else if a.y > a.z {
-            1
-        } else {
-            2
-        };
-        let (mut kx, mut ky) = ((kz + 1) % 3, (kz + 2) % 3);
-        // Keep the winding: swap when the dominant component is negative.
-        if d[kz] < 0.0 {
-            std::mem::swap(&mut kx, &mut ky);
-        }
-        let shear = DVec3::new(d[kx] / d[kz], d[ky] / d[kz], 1.0 / d[kz]);
-        WatertightRay { origin: ray.origin, k: [kx, ky, kz], shear }
-    }
-
-    /// The ray parameter of the hit with the triangle, if any (`t` may be negative).
-    #[inline]
-    fn intersect(&self, tri: &[DVec3; 3]) -> Option<f64> {
-        let [kx, ky, kz] = self.k;
-        let s = self.shear;
-        let a = tri[0] - self.origin;
-        let b = tri[1] - self.origin;
-        let c = tri[2] - self.origin;
-        let (ax, ay) = (a[kx] - s.x * a[kz], a[ky] - s.y * a[kz]);
-        let (bx, by) = (b[kx] - s.x * b[kz], b[ky] - s.y * b[kz]);
-        let (cx, cy) = (c[kx] - s.x * c[kz], c[ky] - s.y * c[kz]);
-        let u = cx * by - cy * bx;
-        let v = ax * cy - ay * cx;
-        let w = bx * ay - by * ax;
-        if (u < 0.0 || v < 0.0 || w < 0.0) && (u > 0.0 || v > 0.0 || w > 0.0) {
-            return None;
-        }
-        let det = u + v + w;
-        if det == 0.0 {
-            return None;
-        }
-        let t = u * (s.z * a[kz]) + v * (s.z * b[kz]) + w * (s.z * c[kz]);
-        Some(t / det)
+        self.extent
     }
 }
 
