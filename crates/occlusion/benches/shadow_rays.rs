@@ -3,15 +3,25 @@
 //! case) and a height field with rays leaving the ground (grazing rays that skim the surface, a
 //! hard case) — with a baseline that only draws the directions.
 //!
-//! `cargo bench -p occlusion --bench shadow_rays`; the throughput criterion prints is in rays/s.
+//! A second group (`mesh_cost`) splits the cost of a mesh shadow ray on one thread, measured in
+//! that thread's CPU time (`/proc/thread-self/schedstat`, Linux), which other processes on a
+//! shared machine do not inflate: the same rays in surface order and shuffled (what the
+//! memory hierarchy costs), one ray repeated (the arithmetic alone: nodes and triangles in L1,
+//! branches predicted), rays that miss the root box (the per-ray setup and one node test), and
+//! the watertight triangle test alone (every triangle, no BVH). It prints the BVH nodes and
+//! triangles each query tests.
+//!
+//! `cargo bench -p occlusion --bench shadow_rays`; the throughput criterion prints is in rays/s
+//! (per CPU-second in `mesh_cost`).
 
 use std::hint::black_box;
 
 use brdf::warp::sample_cosine_hemisphere;
+use criterion::measurement::{Measurement, ValueFormatter};
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use glam::{DVec2, DVec3};
 use occlusion::Scene;
-use occlusion::mesh::TriangleMesh;
+use occlusion::mesh::{TraversalCost, TriangleMesh};
 use occlusion::shapes::Ray;
 use rand::{RngExt, SeedableRng};
 use rayon::prelude::*;
@@ -131,5 +141,152 @@ fn bench(c: &mut Criterion) {
     g.finish();
 }
 
+/// The CPU time of the calling thread, in ns, or `None` where the kernel does not report it.
+fn thread_cpu_ns() -> Option<u64> {
+    let stat = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    stat.split_whitespace().next()?.parse().ok()
+}
+
+/// Criterion measurement: the CPU time of the benchmark's thread.
+struct ThreadCpuTime;
+
+impl Measurement for ThreadCpuTime {
+    type Intermediate = u64;
+    type Value = u64;
+
+    fn start(&self) -> u64 {
+        thread_cpu_ns().unwrap_or(0)
+    }
+
+    fn end(&self, start: u64) -> u64 {
+        thread_cpu_ns().unwrap_or(0).saturating_sub(start)
+    }
+
+    fn add(&self, a: &u64, b: &u64) -> u64 {
+        a + b
+    }
+
+    fn zero(&self) -> u64 {
+        0
+    }
+
+    fn to_f64(&self, v: &u64) -> f64 {
+        *v as f64
+    }
+
+    fn formatter(&self) -> &dyn ValueFormatter {
+        &CpuFormatter
+    }
+}
+
+/// Formats CPU nanoseconds, and throughputs per CPU-second.
+struct CpuFormatter;
+
+impl ValueFormatter for CpuFormatter {
+    fn scale_values(&self, typical: f64, values: &mut [f64]) -> &'static str {
+        let (div, unit) = match typical {
+            t if t < 1e3 => (1.0, "ns CPU"),
+            t if t < 1e6 => (1e3, "µs CPU"),
+            t if t < 1e9 => (1e6, "ms CPU"),
+            _ => (1e9, "s CPU"),
+        };
+        values.iter_mut().for_each(|v| *v /= div);
+        unit
+    }
+
+    fn scale_throughputs(
+        &self,
+        _: f64,
+        throughput: &Throughput,
+        values: &mut [f64],
+    ) -> &'static str {
+        let n = match *throughput {
+            Throughput::Elements(n) | Throughput::ElementsAndBytes { elements: n, .. } => n,
+            Throughput::Bytes(n) | Throughput::BytesDecimal(n) | Throughput::Bits(n) => n,
+        } as f64;
+        values.iter_mut().for_each(|v| *v = n * 1e9 / *v / 1e6);
+        "M/CPU-s"
+    }
+
+    fn scale_for_machines(&self, _: &mut [f64]) -> &'static str {
+        "ns"
+    }
+}
+
+/// The average work of the queries.
+fn cost_per_ray(mesh: &TriangleMesh, rays: &[Ray]) -> String {
+    let mut c = TraversalCost::default();
+    let hits = rays.iter().filter(|r| mesh.hits_counting(r, &mut c)).count();
+    let n = rays.len() as f64;
+    format!(
+        "{:.2} nodes and {:.2} triangles tested per ray, {:.1}% occluded",
+        c.nodes as f64 / n,
+        c.triangles as f64 / n,
+        100.0 * hits as f64 / n
+    )
+}
+
+fn cost_split(c: &mut Criterion<ThreadCpuTime>) {
+    if thread_cpu_ns().is_none() {
+        eprintln!("mesh_cost skipped: /proc/thread-self/schedstat is not available");
+        return;
+    }
+    let count = |mesh: &TriangleMesh, rays: &[Ray]| rays.iter().filter(|r| mesh.hits(r)).count();
+    let mut g = c.benchmark_group("mesh_cost");
+    g.throughput(Throughput::Elements(RAYS as u64));
+    g.sample_size(10);
+
+    let scene = Scene::builtin("sphere-over-plane").expect("built-in scene");
+    let rays = ground_rays(|_, _| 0.0);
+    g.bench_function("analytic sphere-over-plane, one thread", |b| {
+        b.iter(|| black_box(rays.iter().filter(|r| scene.occluded(r)).count()))
+    });
+
+    let (torus, torus_rays) = torus_and_rays();
+    println!("torus: {} BVH nodes; {}", torus.node_count(), cost_per_ray(&torus, &torus_rays));
+    g.bench_function("torus, rays from its surface", |b| {
+        b.iter(|| black_box(count(&torus, &torus_rays)))
+    });
+
+    let mut shuffled = torus_rays.clone();
+    let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(3);
+    for i in (1..shuffled.len()).rev() {
+        shuffled.swap(i, rng.random_range(0..=i));
+    }
+    g.bench_function("torus, the same rays shuffled", |b| {
+        b.iter(|| black_box(count(&torus, &shuffled)))
+    });
+
+    let one = vec![torus_rays[1000]; RAYS];
+    println!("torus, ray 1000: {}", cost_per_ray(&torus, &one[..1]));
+    g.bench_function("torus, one ray repeated", |b| b.iter(|| black_box(count(&torus, &one))));
+
+    let away = vec![Ray::new(DVec3::new(0.0, 0.0, 5.0), DVec3::new(0.0, 0.6, 0.8)); RAYS];
+    println!("torus, ray away from it: {}", cost_per_ray(&torus, &away[..1]));
+    g.bench_function("torus, rays that miss the root box", |b| {
+        b.iter(|| black_box(count(&torus, &away)))
+    });
+
+    let few = &torus_rays[..64];
+    g.throughput(Throughput::Elements((few.len() * torus.len()) as u64));
+    g.bench_function("torus, watertight triangle tests (every triangle, per test)", |b| {
+        b.iter(|| black_box(few.iter().filter(|r| torus.hits_every_triangle(r)).count()))
+    });
+    g.throughput(Throughput::Elements(RAYS as u64));
+
+    let mesh = terrain();
+    let mesh_rays = ground_rays(terrain_height);
+    println!("terrain: {} BVH nodes; {}", mesh.node_count(), cost_per_ray(&mesh, &mesh_rays));
+    g.bench_function("terrain, rays from the ground", |b| {
+        b.iter(|| black_box(count(&mesh, &mesh_rays)))
+    });
+    g.finish();
+}
+
 criterion_group!(benches, bench);
-criterion_main!(benches);
+criterion_group! {
+    name = cost;
+    config = Criterion::default().with_measurement(ThreadCpuTime);
+    targets = cost_split
+}
+criterion_main!(benches, cost);

@@ -15,6 +15,7 @@
 mod bvh;
 mod watertight;
 
+use std::ops::Range;
 use std::path::Path;
 
 use glam::DVec3;
@@ -168,21 +169,23 @@ impl TriangleMesh {
         self.bvh.node_count()
     }
 
-    /// How a query is answered: `None` when the ray can hit nothing (non-finite or zero
-    /// direction, non-finite origin, empty or NaN interval), else the watertight ray and, when
-    /// the BVH's conversion is conservative for it, the box ray (else every triangle is tested).
-    #[inline]
-    fn prepare(&self, ray: &Ray) -> Option<(WatertightRay, Option<BoxRay>)> {
-        let usable = ray.origin.is_finite()
+    /// The watertight form of the ray, or `None` when it can hit nothing (non-finite or zero
+    /// direction, non-finite origin, empty or NaN interval).
+    #[inline(always)]
+    fn watertight(ray: &Ray) -> Option<WatertightRay> {
+        let valid = ray.origin.is_finite()
             && ray.dir.is_finite()
             && ray.dir != DVec3::ZERO
             && ray.tmin < ray.tmax;
-        if !usable {
-            return None;
-        }
-        let boxes = BoxRay::usable(ray.origin, ray.dir, ray.tmin, self.extent)
-            .then(|| BoxRay::new(ray.origin, ray.dir, ray.tmin, ray.tmax));
-        Some((WatertightRay::new(ray), boxes))
+        valid.then(|| WatertightRay::new(ray))
+    }
+
+    /// The ray converted for the BVH, when the conversion is conservative for it (see
+    /// [`bvh`]); else the queries test every triangle.
+    #[inline(always)]
+    fn box_ray(&self, ray: &Ray) -> Option<BoxRay> {
+        BoxRay::usable(ray.origin, ray.dir, ray.tmin, self.extent)
+            .then(|| BoxRay::new(ray.origin, ray.dir, ray.tmin, ray.tmax))
     }
 
     /// True when the ray meets a triangle at some `t ∈ (tmin, tmax)` (stops at the first hit).
@@ -200,59 +203,80 @@ impl TriangleMesh {
         hit
     }
 
+    /// [`TriangleMesh::hits`] without the BVH: every triangle is tested. The reference the BVH
+    /// is checked against.
+    pub fn hits_every_triangle(&self, ray: &Ray) -> bool {
+        let Some(w) = Self::watertight(ray) else { return false };
+        self.vertices.iter().any(|t| w.hit_within(t, ray.tmin, ray.tmax).is_some())
+    }
+
     /// The shadow-ray query; `node` is called for each node tested, `triangles` with the number
     /// of triangles of each leaf tested.
     #[inline(always)]
     fn any_hit(&self, ray: &Ray, node: impl FnMut(), mut triangles: impl FnMut(usize)) -> bool {
-        let Some((w, boxes)) = self.prepare(ray) else { return false };
+        let Some(w) = Self::watertight(ray) else { return false };
+        let Some(b) = self.box_ray(ray) else {
+            triangles(self.vertices.len());
+            return self.hits_every_triangle(ray);
+        };
         let (tmin, tmax) = (ray.tmin, ray.tmax);
         let vertices = &self.vertices;
-        let Some(b) = boxes else {
-            triangles(vertices.len());
-            return vertices.iter().any(|t| w.hit_within(t, tmin, tmax).is_some());
-        };
+        // A plain loop, inlined into the traversal: a call (`Iterator::any` is not inlined)
+        // would spill the ray's vector registers at every leaf.
         self.bvh.traverse(&b, node, |range, _| {
             triangles(range.len());
-            match vertices[range].iter().any(|t| w.hit_within(t, tmin, tmax).is_some()) {
-                true => Visit::Stop,
-                false => Visit::Continue,
+            for t in &vertices[range] {
+                if w.hit_within(t, tmin, tmax).is_some() {
+                    return Visit::Stop;
+                }
             }
+            Visit::Continue
         })
+    }
+
+    /// The nearest hit among the triangles `range` that is nearer than `best`.
+    #[inline(always)]
+    fn nearest(
+        &self,
+        w: &WatertightRay,
+        ray: &Ray,
+        range: Range<usize>,
+        mut best: Option<(f64, usize)>,
+    ) -> Option<(f64, usize)> {
+        for i in range {
+            let tmax = best.map_or(ray.tmax, |b| b.0);
+            if let Some(t) = w.hit_within(&self.vertices[i], ray.tmin, tmax) {
+                best = Some((t, i));
+            }
+        }
+        best
     }
 
     /// The nearest intersection with `t ∈ (tmin, tmax)` and the triangle's geometric normal.
     pub fn intersect(&self, ray: &Ray) -> Option<ShapeHit> {
-        let (w, boxes) = self.prepare(ray)?;
-        let tmin = ray.tmin;
-        let vertices = &self.vertices;
-        // The nearest hit so far among `range`, given the best one before.
-        let nearest = |range: std::ops::Range<usize>, mut best: Option<(f64, usize)>| {
-            for i in range {
-                let tmax = best.map_or(ray.tmax, |b| b.0);
-                if let Some(t) = w.hit_within(&vertices[i], tmin, tmax) {
-                    best = Some((t, i));
-                }
-            }
-            best
-        };
+        let w = Self::watertight(ray)?;
+        let Some(b) = self.box_ray(ray) else { return self.intersect_every_triangle(ray) };
         let mut best = None;
-        match boxes {
-            Some(b) => {
-                self.bvh.traverse(
-                    &b,
-                    || {},
-                    |range, bound| {
-                        best = nearest(range, best);
-                        if let Some((t, _)) = best {
-                            // Rounded up: the traversal never prunes a box holding a nearer hit.
-                            *bound = round_up(t);
-                        }
-                        Visit::Continue
-                    },
-                );
-            }
-            None => best = nearest(0..vertices.len(), None),
-        }
+        self.bvh.traverse(
+            &b,
+            || {},
+            |range, bound| {
+                best = self.nearest(&w, ray, range, best);
+                if let Some((t, _)) = best {
+                    // Rounded up: the traversal never prunes a box holding a nearer hit.
+                    *bound = round_up(t);
+                }
+                Visit::Continue
+            },
+        );
+        best.map(|(t, id)| ShapeHit { t, normal: self.normals[id] })
+    }
+
+    /// [`TriangleMesh::intersect`] without the BVH: every triangle is tested (ties go to the
+    /// first triangle in BVH order, as in the BVH query when the two share a leaf).
+    pub fn intersect_every_triangle(&self, ray: &Ray) -> Option<ShapeHit> {
+        let w = Self::watertight(ray)?;
+        let best = self.nearest(&w, ray, 0..self.vertices.len(), None);
         best.map(|(t, id)| ShapeHit { t, normal: self.normals[id] })
     }
 

@@ -214,63 +214,54 @@ pub(crate) fn round_up(x: f64) -> f32 {
     if (y as f64) < x { y.next_up() } else { y }
 }
 
-/// A traversal stack.
-trait Stack {
-    /// Pushes `children[l]` for every bit l set in `mask`.
-    fn push_lanes<const W: usize>(&mut self, children: &[u32; W], mask: u32);
-    fn pop(&mut self) -> Option<u32>;
-}
-
-/// A stack in a fixed array (`N` a power of two), for trees whose traversal never holds more
-/// than `N` nodes.
-struct ArrayStack<const N: usize> {
-    items: [u32; N],
+/// The traversal stack: a small array, which spills into a vector in the rare traversals that
+/// hold more pending nodes (the array is zeroed for every ray, so it is kept short).
+struct Stack {
+    items: [u32; STACK],
     len: usize,
+    spill: Vec<u32>,
 }
 
-impl<const N: usize> Stack for ArrayStack<N> {
+/// The number of pending nodes the stack holds without allocating.
+const STACK: usize = 32;
+
+impl Stack {
+    #[inline(always)]
+    fn new() -> Stack {
+        Stack { items: [0; STACK], len: 0, spill: Vec::new() }
+    }
+
+    /// Pushes `children[l]` for every bit l set in `mask`.
     #[inline(always)]
     fn push_lanes<const W: usize>(&mut self, children: &[u32; W], mut mask: u32) {
-        // `N` is a power of two and the tree's bound keeps `len` below it: the mask only
-        // spares the bounds check.
-        let mut len = self.len;
         while mask != 0 {
-            self.items[len & (N - 1)] = children[mask.trailing_zeros() as usize % W];
-            len += 1;
+            let child = children[mask.trailing_zeros() as usize % W];
+            if self.len < STACK {
+                self.items[self.len] = child;
+                self.len += 1;
+            } else {
+                self.spill.push(child);
+            }
             mask &= mask - 1;
         }
-        self.len = len;
     }
 
+    /// The most recently pushed node.
     #[inline(always)]
     fn pop(&mut self) -> Option<u32> {
+        if let Some(node) = self.spill.pop() {
+            return Some(node);
+        }
         self.len = self.len.checked_sub(1)?;
-        Some(self.items[self.len & (N - 1)])
+        Some(self.items[self.len])
     }
 }
-
-impl Stack for Vec<u32> {
-    #[inline(always)]
-    fn push_lanes<const W: usize>(&mut self, children: &[u32; W], mask: u32) {
-        self.extend((0..W).filter(|l| mask >> l & 1 == 1).map(|l| children[l]));
-    }
-
-    #[inline(always)]
-    fn pop(&mut self) -> Option<u32> {
-        Vec::pop(self)
-    }
-}
-
-/// The size of the fixed traversal stack.
-const ARRAY_STACK: usize = 64;
 
 /// A `W`-wide BVH (`W` ≤ 32); leaves refer to ranges of triangles in the order
 /// [`WideBvh::build`] returns.
 #[derive(Clone, Debug)]
 pub(crate) struct WideBvh<const W: usize> {
     nodes: Vec<Node<W>>,
-    /// The most nodes the traversal stack ever holds (computed from the tree's shape).
-    stack_bound: usize,
 }
 
 /// What a leaf visit tells the traversal.
@@ -334,17 +325,7 @@ impl<const W: usize> WideBvh<W> {
                 nodes[to] = node;
             }
         }
-        // A node with k inner children leaves k − 1 of them on the stack while it visits one.
-        // Children come after their parent, so the bounds are filled from the last node.
-        let mut bound = vec![0usize; nodes.len()];
-        for i in (0..nodes.len()).rev() {
-            let n = &nodes[i];
-            let inner = (0..W).filter(|&l| n.inner >> l & 1 == 1);
-            if let Some(deepest) = inner.clone().map(|l| bound[n.child[l] as usize]).max() {
-                bound[i] = inner.count() - 1 + deepest;
-            }
-        }
-        WideBvh { nodes, stack_bound: bound[0] }
+        WideBvh { nodes }
     }
 
     /// Up to `W` descendants of an inner binary node that partition its primitives: its two
@@ -379,30 +360,14 @@ impl<const W: usize> WideBvh<W> {
     /// box the ray meets and the current upper bound of the f32 interval; `leaf` may lower that
     /// bound (closest-hit queries), rounded up from the f64 distance it wants to keep. `node` is
     /// called for every node tested (for statistics). Returns true when `leaf` stopped the walk.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn traverse(
         &self,
-        ray: &BoxRay,
-        node: impl FnMut(),
-        leaf: impl FnMut(Range<usize>, &mut f32) -> Visit,
-    ) -> bool {
-        if self.stack_bound <= ARRAY_STACK {
-            let mut stack = ArrayStack { items: [0; ARRAY_STACK], len: 0 };
-            self.traverse_with(&mut stack, ray, node, leaf)
-        } else {
-            let mut stack = Vec::with_capacity(self.stack_bound);
-            self.traverse_with(&mut stack, ray, node, leaf)
-        }
-    }
-
-    #[inline(always)]
-    fn traverse_with(
-        &self,
-        stack: &mut impl Stack,
         ray: &BoxRay,
         mut node: impl FnMut(),
         mut leaf: impl FnMut(Range<usize>, &mut f32) -> Visit,
     ) -> bool {
+        let mut stack = Stack::new();
         let mut tmax = ray.tmax;
         let mut current = 0u32;
         loop {
