@@ -1,4 +1,4 @@
-//! Triangle meshes, loaded from Wavefront OBJ (`tobj`) and traced through a four-wide BVH
+//! Triangle meshes, loaded from Wavefront OBJ (`tobj`) and traced through an eight-wide BVH
 //! ([`bvh`]: built by obvhs — PLOC, reinsertion, SAH leaf collapse — and traversed by our own
 //! code).
 //!
@@ -25,17 +25,16 @@ use self::bvh::{BoxRay, Visit, WideBvh, round_down, round_up};
 use self::watertight::WatertightRay;
 use crate::shapes::{Ray, ShapeHit};
 
-/// The relative offset along the normal for rays that leave a mesh surface. The triangle test
-/// is f64, so a hit point is within a few f64 ulps of the surface and a much smaller offset would
-/// do; 1e-4 relative to the scale of the coordinates is kept as a wide margin for meshes whose
-/// shading normals or vertex positions were themselves rounded (OBJ files are text, often in
-/// single precision).
+/// The relative offset along the normal for rays that leave a mesh surface. The hit points of
+/// the f64 watertight test lie within a few f64 ulps of their triangle's plane, so 1e-4 relative
+/// to the scale of the coordinates is a wide margin.
 pub const MESH_RAY_OFFSET: f64 = 1e-4;
 
 /// The relative padding (of the largest absolute coordinate, plus one) of the BVH boxes. The f32
-/// conversion needs none (it rounds outwards); the padding absorbs the rounding of the f64
-/// triangle test, which can report a hit a few ulps of the coordinates outside the exact
-/// triangle — ~ε·D²/ℓ for a triangle of size ℓ at distance D from the ray origin.
+/// conversion needs none (it rounds outwards). The f64 triangle test can report a hit a few
+/// ulps of the coordinates outside the exact triangle; the traversal's relative margin (2⁻²⁰ of
+/// the distance, see [`bvh`]) covers that except next to the ray origin, and the padding covers
+/// it there.
 pub const BOX_PADDING: f64 = 1e-6;
 
 /// The number of children of a BVH node.
@@ -377,6 +376,114 @@ mod tests {
             assert!((brute - 3.65).abs() < 0.01, "φ = {phi}: brute force {brute}");
             assert_eq!(m.intersect(&ray).map(|h| h.t), Some(brute), "φ = {phi}");
         }
+    }
+
+    /// A wavy height field of 2 n² triangles over [−1, 1]², scaled and translated.
+    fn wavy_grid(n: usize, scale: f64, translate: DVec3) -> TriangleMesh {
+        let p = |i: usize, j: usize| {
+            let (x, y) = (-1.0 + 2.0 * i as f64 / n as f64, -1.0 + 2.0 * j as f64 / n as f64);
+            DVec3::new(x, y, 0.3 * (3.0 * x).sin() * (2.0 * y).cos()) * scale + translate
+        };
+        let mut tris = Vec::new();
+        for i in 0..n {
+            for j in 0..n {
+                tris.push([p(i, j), p(i + 1, j), p(i + 1, j + 1)]);
+                tris.push([p(i, j), p(i + 1, j + 1), p(i, j + 1)]);
+            }
+        }
+        TriangleMesh::new(&tris).unwrap()
+    }
+
+    /// The BVH queries give exactly the brute-force answers (every triangle tested) on rays of
+    /// every kind: random, aimed at vertices and at points of edges (where the watertight test
+    /// decides between neighbours), leaving the surface, axis-aligned from origins in the
+    /// planes of the boxes, from far away, bounded at exactly the brute-force hit distance or
+    /// one ulp past it — on meshes at scales 1e-5, 1 and 1e5 (translated by 20 times their
+    /// size).
+    #[test]
+    fn bvh_agrees_with_every_triangle_on_rays_of_every_kind() {
+        use rand::{RngExt, SeedableRng};
+        let torus = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../data/scenes/meshes/torus.obj");
+        let meshes = [
+            TriangleMesh::load_obj(&torus, 1.0, DVec3::ZERO).unwrap(),
+            wavy_grid(30, 1.0, DVec3::ZERO),
+            wavy_grid(30, 1e-5, DVec3::new(2e-4, -2e-4, 1e-4)),
+            wavy_grid(30, 1e5, DVec3::new(2e6, 1e6, -2e6)),
+        ];
+        let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(17);
+        let (mut rays, mut hits) = (0, 0);
+        for mesh in &meshes {
+            let tris = mesh.triangles();
+            let (lo, hi) = tris
+                .iter()
+                .flatten()
+                .fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), v| {
+                    (lo.min(*v), hi.max(*v))
+                });
+            let size = (hi - lo).max_element();
+            let random_point = |rng: &mut rand_pcg::Pcg64Mcg, spread: f64| {
+                let u = DVec3::new(rng.random(), rng.random(), rng.random());
+                (lo + hi) / 2.0 + (u - 0.5) * spread * size
+            };
+            let mut check = |ray: Ray| {
+                let brute = mesh.intersect_every_triangle(&ray).map(|h| h.t);
+                assert_eq!(mesh.intersect(&ray).map(|h| h.t), brute, "{ray:?}");
+                assert_eq!(mesh.hits(&ray), brute.is_some(), "{ray:?}");
+                assert_eq!(mesh.hits_every_triangle(&ray), brute.is_some(), "{ray:?}");
+                rays += 1;
+                hits += brute.is_some() as usize;
+                brute
+            };
+            for k in 0..2400 {
+                let tri = tris[rng.random_range(0..tris.len())];
+                // Some origins far away: 200 sizes (the BVH), 10⁸ sizes (every triangle).
+                let spread = match k % 16 {
+                    0 | 8 => 200.0,
+                    4 => 1e8,
+                    _ => 2.0,
+                };
+                let o = random_point(&mut rng, spread);
+                let target = match k % 4 {
+                    0 => tri[rng.random_range(0..3)],
+                    1 => {
+                        let (a, b) = (tri[0], tri[rng.random_range(1..3)]);
+                        a + (b - a) * rng.random::<f64>()
+                    }
+                    2 => random_point(&mut rng, 1.0),
+                    _ => (tri[0] + tri[1] + tri[2]) / 3.0,
+                };
+                let mut ray = Ray::new(o, target - o);
+                if k % 4 == 3 {
+                    // Leaving the surface at the centroid, to either side.
+                    let n = (tri[1] - tri[0]).cross(tri[2] - tri[0]).normalize();
+                    let side = if rng.random_bool(0.5) { 1.0 } else { -1.0 };
+                    let u = glam::DVec2::new(rng.random(), rng.random());
+                    let local = brdf::warp::sample_cosine_hemisphere(u);
+                    let n = side * n;
+                    ray = Ray::new(
+                        target + MESH_RAY_OFFSET * size * n,
+                        brdf::geometry::Frame::from_axis(n).from_frame(local),
+                    );
+                }
+                if let Some(t) = check(ray) {
+                    check(Ray { tmax: t, ..ray });
+                    check(Ray { tmax: t.next_up(), ..ray });
+                    check(Ray { tmin: t, ..ray });
+                    check(Ray { tmin: -t, ..ray }); // behind the origin too: every triangle
+                }
+                // Axis-aligned, from an origin sharing coordinates with a vertex: the ray lies
+                // in the planes of boxes (0 · ∞ in the slab test).
+                let v = tri[rng.random_range(0..3)];
+                let a = rng.random_range(0..3);
+                let mut o = v;
+                o[a] = if rng.random_bool(0.5) { lo[a] - size } else { hi[a] + size };
+                let mut d = DVec3::ZERO;
+                d[a] = (v[a] - o[a]).signum();
+                check(Ray::new(o, d));
+            }
+        }
+        assert!(rays > 20_000 && hits > rays / 3, "{hits} hits of {rays} rays");
     }
 
     #[test]

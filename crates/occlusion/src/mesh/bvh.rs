@@ -187,7 +187,7 @@ impl BoxRay {
             tmax: round_up(tmax),
         };
         for a in 0..3 {
-            // +0.0, never −0.0, so that 1/d is +∞ and the entry plane is `lo`.
+            // Flushed to +0.0 (a −0.0 would do too: the entry plane follows the sign of 1/d).
             let d = if dir[a].abs() < FLUSH * m { 0.0 } else { dir[a] };
             let inv = 1.0 / d;
             let negative = inv < 0.0;
@@ -394,5 +394,175 @@ impl<const W: usize> WideBvh<W> {
                 stack.push_lanes(&n.child, inner & (inner - 1));
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{RngExt, SeedableRng};
+
+    /// Every box index the traversal reaches (all leaves, never stopping).
+    fn visited(bvh: &WideBvh<8>, order: &[u32], ray: &BoxRay) -> Vec<u32> {
+        let mut seen = Vec::new();
+        bvh.traverse(
+            ray,
+            || {},
+            |range, _| {
+                seen.extend(range.map(|i| order[i]));
+                Visit::Continue
+            },
+        );
+        seen
+    }
+
+    /// A random dyadic number k / 2¹⁰ with |k| ≤ 2¹² (exact in f32 and f64).
+    fn dyadic(rng: &mut impl RngExt) -> f64 {
+        rng.random_range(-4096i32..=4096) as f64 / 1024.0
+    }
+
+    /// Rays whose exact path touches a box — at a corner, on an edge or a face, possibly lying
+    /// in a face's plane with zero (or −0.0) direction components, from origins that f32 cannot
+    /// represent, with `tmin` or `tmax` exactly at the touching point — always reach it. A
+    /// traversal without the margin in the inverse direction, with origins rounded to nearest,
+    /// or whose slab combination lets a NaN through, misses some of them.
+    #[test]
+    fn rays_touching_a_box_always_reach_it() {
+        let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(5);
+        let boxes: Vec<Aabb> = (0..600)
+            .map(|_| {
+                let lo = DVec3::new(dyadic(&mut rng), dyadic(&mut rng), dyadic(&mut rng));
+                let size = DVec3::new(
+                    rng.random_range(0..64) as f64 / 256.0,
+                    rng.random_range(0..64) as f64 / 256.0,
+                    rng.random_range(0..64) as f64 / 256.0,
+                );
+                let hi = lo + size;
+                Aabb::new(lo.as_vec3a(), hi.as_vec3a())
+            })
+            .collect();
+        let (bvh, order) = WideBvh::<8>::build(&boxes, 4, 1.0);
+        let mut misses = 0;
+        for k in 0..20_000 {
+            let i = rng.random_range(0..boxes.len());
+            let (lo, hi) = (boxes[i].min.as_dvec3(), boxes[i].max.as_dvec3());
+            // A point of the boundary: each coordinate at lo, at hi, or (for some) inside.
+            let pick = |rng: &mut rand_pcg::Pcg64Mcg, a: usize| match rng.random_range(0..3) {
+                0 => lo[a],
+                1 => hi[a],
+                _ => lo[a] + (hi[a] - lo[a]) * 0.5,
+            };
+            let p = DVec3::new(pick(&mut rng, 0), pick(&mut rng, 1), pick(&mut rng, 2));
+            // Origins with 40 significant bits (exact in f64, not in f32); some share one or two
+            // coordinates with `p`, so that the ray runs in a face's plane.
+            let mut o = DVec3::new(
+                rng.random_range(-(1i64 << 40)..(1i64 << 40)) as f64 / (1u64 << 37) as f64,
+                rng.random_range(-(1i64 << 40)..(1i64 << 40)) as f64 / (1u64 << 37) as f64,
+                rng.random_range(-(1i64 << 40)..(1i64 << 40)) as f64 / (1u64 << 37) as f64,
+            );
+            if k % 4 == 0 {
+                let a = rng.random_range(0..3);
+                o[a] = p[a];
+            }
+            let mut d = p - o; // exact: both are dyadic within 2⁵³ of each other's ulp
+            assert_eq!(o + d, p);
+            if d == DVec3::ZERO {
+                continue;
+            }
+            for a in 0..3 {
+                if d[a] == 0.0 && rng.random_bool(0.5) {
+                    d[a] = -0.0;
+                }
+            }
+            // Scaled by c·2ˢ (exactly, c a small odd integer), the ray touches `p` at
+            // t = 2⁻ˢ/c, which f32 (and, for c > 1, f64) cannot represent: the bounds are put
+            // one f64 ulp on the inclusive side of it.
+            let (s, c) = (rng.random_range(-3..=3), rng.random_range(0..8) * 2 + 1);
+            let d = d * (c as f64 * 2f64.powi(s));
+            let t = 2f64.powi(-s) / c as f64;
+            let (tmin, tmax) = match k % 3 {
+                0 => (0.0, f64::INFINITY),
+                1 => (0.0, if c == 1 { t } else { t.next_up() }),
+                _ => (if c == 1 { t } else { t.next_down() }, f64::INFINITY),
+            };
+            assert!(BoxRay::usable(o, d, tmin, 4.0));
+            let ray = BoxRay::new(o, d, tmin, tmax);
+            if !visited(&bvh, &order, &ray).contains(&(i as u32)) {
+                misses += 1;
+            }
+        }
+        assert_eq!(misses, 0, "{misses} of 20000 touching rays skipped their box");
+    }
+
+    /// Boxes the ray passes well clear of are pruned: the traversal is not "conservative" by
+    /// visiting everything.
+    #[test]
+    fn boxes_far_from_the_ray_are_not_visited() {
+        let boxes: Vec<Aabb> = (0..512)
+            .map(|i| {
+                let c = glam::Vec3A::new((i % 8) as f32, (i / 8 % 8) as f32, (i / 64) as f32);
+                Aabb::new(c, c + 0.5)
+            })
+            .collect();
+        let (bvh, order) = WideBvh::<8>::build(&boxes, 4, 1.0);
+        // Along x through the row y = z = 0.25: exactly the 8 boxes of that row.
+        let ray = BoxRay::new(DVec3::new(-1.0, 0.25, 0.25), DVec3::X, 0.0, f64::INFINITY);
+        let mut seen = visited(&bvh, &order, &ray);
+        seen.sort();
+        assert_eq!(seen, (0..8).collect::<Vec<u32>>());
+        // Bounded by tmax = 2.25: the boxes at x = 0 and x = 1 only (x = 2 starts at t = 3).
+        let ray = BoxRay::new(DVec3::new(-1.0, 0.25, 0.25), DVec3::X, 0.0, 2.25);
+        let mut seen = visited(&bvh, &order, &ray);
+        seen.sort();
+        assert_eq!(seen, vec![0, 1]);
+    }
+
+    /// A ray through a pile of 4 096 overlapping boxes, where every lane of every node is hit,
+    /// reaches every one.
+    #[test]
+    fn a_ray_through_a_pile_of_boxes_reaches_every_one() {
+        let boxes: Vec<Aabb> = (0..4096)
+            .map(|i| {
+                let z = i as f32 / 4096.0;
+                Aabb::new(glam::Vec3A::new(0.0, 0.0, z), glam::Vec3A::new(1.0, 1.0, z + 1e-4))
+            })
+            .collect();
+        let (bvh, order) = WideBvh::<8>::build(&boxes, 1, 1.0);
+        let ray = BoxRay::new(DVec3::new(0.5, 0.5, -1.0), DVec3::Z, 0.0, f64::INFINITY);
+        let mut seen = visited(&bvh, &order, &ray);
+        seen.sort();
+        assert_eq!(seen, (0..4096).collect::<Vec<u32>>());
+    }
+
+    /// Past its 32 entries the stack spills into the vector and still pops in LIFO order.
+    #[test]
+    fn the_stack_spills_and_stays_last_in_first_out() {
+        let mut stack = Stack::new();
+        let mut pushed = Vec::new();
+        for group in 0..20u32 {
+            let children = [8 * group, 8 * group + 1, 8 * group + 2, 8 * group + 3];
+            let mask = 0b1011 ^ (group & 1);
+            stack.push_lanes(&children, mask);
+            pushed.extend((0..4).filter(|l| mask >> l & 1 == 1).map(|l| children[l]));
+            if group % 3 == 2 {
+                assert_eq!(stack.pop(), pushed.pop());
+            }
+        }
+        assert!(pushed.len() > STACK && !stack.spill.is_empty());
+        while let Some(expected) = pushed.pop() {
+            assert_eq!(stack.pop(), Some(expected));
+        }
+        assert_eq!(stack.pop(), None);
+    }
+
+    #[test]
+    fn directed_rounding_brackets_the_f64_value() {
+        for x in [0.1, -0.1, 1.0 / 3.0, 1e-40, -1e-40, 3.5e38, 1e300, -1e300, 0.0, 2.5] {
+            let (lo, hi) = (round_down(x) as f64, round_up(x) as f64);
+            assert!(lo <= x && x <= hi, "{x}: [{lo}, {hi}]");
+            assert!(hi == lo || (round_down(x).next_up() == round_up(x)), "{x}");
+        }
+        assert_eq!(round_up(f64::INFINITY), f32::INFINITY);
+        assert_eq!(round_down(f64::NEG_INFINITY), f32::NEG_INFINITY);
     }
 }
