@@ -291,41 +291,41 @@ impl<const W: usize> WideBvh<W> {
         reinsertion.run(&mut bvh2, 0.05, None);
         collapse(&mut bvh2, max_leaf, traversal_cost);
         reinsertion.run(&mut bvh2, 0.1, None);
-        let tree = Self::from_binary(&bvh2);
-        (tree, bvh2.primitive_indices)
+        Self::from_binary(&bvh2)
     }
 
-    /// Collapses a binary tree into a `W`-wide one.
-    fn from_binary(bvh2: &Bvh2) -> Self {
+    /// Collapses a binary tree into a `W`-wide one. Returns it with the order of the primitives
+    /// its leaves refer to: the leaves' primitives in the order the leaves are made (depth
+    /// first), so that the triangles of neighbouring leaves are neighbours in memory (faster
+    /// than the binary tree's order, measured).
+    fn from_binary(bvh2: &Bvh2) -> (Self, Vec<u32>) {
         let src = &bvh2.nodes;
+        let mut order = Vec::with_capacity(bvh2.primitive_indices.len());
         let mut nodes = vec![Node::EMPTY];
-        if src[0].is_leaf() {
-            nodes[0].set_box(0, src[0].aabb());
-            nodes[0].child[0] = src[0].first_index;
-            nodes[0].count[0] = src[0].prim_count as u16;
-            nodes[0].leaves = 1;
-        } else {
-            let mut work = vec![(0usize, 0usize)];
-            while let Some((from, to)) = work.pop() {
-                let mut node = Node::EMPTY;
-                for (lane, k) in Self::widest_children(bvh2, from).into_iter().enumerate() {
-                    let child = &src[k];
-                    node.set_box(lane, child.aabb());
-                    if child.is_leaf() {
-                        node.child[lane] = child.first_index;
-                        node.count[lane] = child.prim_count as u16;
-                        node.leaves |= 1 << lane;
-                    } else {
-                        node.child[lane] = nodes.len() as u32;
-                        node.inner |= 1 << lane;
-                        work.push((k, nodes.len()));
-                        nodes.push(Node::EMPTY);
-                    }
+        let mut work = vec![(0usize, 0usize)];
+        while let Some((from, to)) = work.pop() {
+            let kids =
+                if src[from].is_leaf() { vec![from] } else { Self::widest_children(bvh2, from) };
+            let mut node = Node::EMPTY;
+            for (lane, k) in kids.into_iter().enumerate() {
+                let child = &src[k];
+                node.set_box(lane, child.aabb());
+                if child.is_leaf() {
+                    let first = child.first_index as usize;
+                    node.child[lane] = order.len() as u32;
+                    node.count[lane] = child.prim_count as u16;
+                    node.leaves |= 1 << lane;
+                    order.extend(&bvh2.primitive_indices[first..first + child.prim_count as usize]);
+                } else {
+                    node.child[lane] = nodes.len() as u32;
+                    node.inner |= 1 << lane;
+                    work.push((k, nodes.len()));
+                    nodes.push(Node::EMPTY);
                 }
-                nodes[to] = node;
             }
+            nodes[to] = node;
         }
-        WideBvh { nodes }
+        (WideBvh { nodes }, order)
     }
 
     /// Up to `W` descendants of an inner binary node that partition its primitives: its two
