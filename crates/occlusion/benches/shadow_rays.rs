@@ -11,8 +11,11 @@
 //! the watertight triangle test alone (every triangle, no BVH). It prints the BVH nodes and
 //! triangles each query tests.
 //!
+//! A third group (`mesh_cost_parallel`) times the two-thread mesh runs in the CPU time of all
+//! threads.
+//!
 //! `cargo bench -p occlusion --bench shadow_rays`; the throughput criterion prints is in rays/s
-//! (per CPU-second in `mesh_cost`).
+//! (per CPU-second in `mesh_cost` and `mesh_cost_parallel`).
 
 use std::hint::black_box;
 
@@ -147,19 +150,37 @@ fn thread_cpu_ns() -> Option<u64> {
     stat.split_whitespace().next()?.parse().ok()
 }
 
-/// Criterion measurement: the CPU time of the benchmark's thread.
-struct ThreadCpuTime;
+/// The CPU time of all the process's threads, in ns (rayon's workers included).
+fn process_cpu_ns() -> Option<u64> {
+    let mut total = 0;
+    for task in std::fs::read_dir("/proc/self/task").ok()? {
+        let stat = std::fs::read_to_string(task.ok()?.path().join("schedstat")).ok()?;
+        total += stat.split_whitespace().next()?.parse::<u64>().ok()?;
+    }
+    Some(total)
+}
 
-impl Measurement for ThreadCpuTime {
+/// Criterion measurement: CPU time, of the benchmark's thread or of the whole process.
+struct CpuTime {
+    whole_process: bool,
+}
+
+impl CpuTime {
+    fn now(&self) -> u64 {
+        if self.whole_process { process_cpu_ns() } else { thread_cpu_ns() }.unwrap_or(0)
+    }
+}
+
+impl Measurement for CpuTime {
     type Intermediate = u64;
     type Value = u64;
 
     fn start(&self) -> u64 {
-        thread_cpu_ns().unwrap_or(0)
+        self.now()
     }
 
     fn end(&self, start: u64) -> u64 {
-        thread_cpu_ns().unwrap_or(0).saturating_sub(start)
+        self.now().saturating_sub(start)
     }
 
     fn add(&self, a: &u64, b: &u64) -> u64 {
@@ -226,7 +247,7 @@ fn cost_per_ray(mesh: &TriangleMesh, rays: &[Ray]) -> String {
     )
 }
 
-fn cost_split(c: &mut Criterion<ThreadCpuTime>) {
+fn cost_split(c: &mut Criterion<CpuTime>) {
     if thread_cpu_ns().is_none() {
         eprintln!("mesh_cost skipped: /proc/thread-self/schedstat is not available");
         return;
@@ -283,10 +304,38 @@ fn cost_split(c: &mut Criterion<ThreadCpuTime>) {
     g.finish();
 }
 
+/// The two-thread runs again, in the CPU time of all threads: rays per CPU-second of the
+/// parallel code, which a shared machine's load does not change (twice it is what two cores of
+/// one's own would give, if nothing else ran).
+fn parallel_cost(c: &mut Criterion<CpuTime>) {
+    if process_cpu_ns().is_none() {
+        eprintln!("mesh_cost_parallel skipped: /proc/self/task/*/schedstat is not available");
+        return;
+    }
+    let mut g = c.benchmark_group("mesh_cost_parallel");
+    g.throughput(Throughput::Elements(RAYS as u64));
+    g.sample_size(10);
+    let (torus, torus_rays) = torus_and_rays();
+    g.bench_function("torus, rays from its surface, 2 threads", |b| {
+        b.iter(|| black_box(count_parallel(&torus_rays, |r| torus.hits(r))))
+    });
+    let mesh = terrain();
+    let mesh_rays = ground_rays(terrain_height);
+    g.bench_function("terrain, rays from the ground, 2 threads", |b| {
+        b.iter(|| black_box(count_parallel(&mesh_rays, |r| mesh.hits(r))))
+    });
+    g.finish();
+}
+
 criterion_group!(benches, bench);
 criterion_group! {
     name = cost;
-    config = Criterion::default().with_measurement(ThreadCpuTime);
+    config = Criterion::default().with_measurement(CpuTime { whole_process: false });
     targets = cost_split
 }
-criterion_main!(benches, cost);
+criterion_group! {
+    name = cost_parallel;
+    config = Criterion::default().with_measurement(CpuTime { whole_process: true });
+    targets = parallel_cost
+}
+criterion_main!(benches, cost, cost_parallel);
