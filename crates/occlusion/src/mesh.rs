@@ -1,14 +1,14 @@
 //! Triangle meshes, loaded from Wavefront OBJ (`tobj`) and traced through an eight-wide BVH
-//! ([`bvh`]: built by obvhs — PLOC, reinsertion, SAH leaf collapse — and traversed by our own
+//! (`mesh/bvh.rs`: built by obvhs — PLOC, reinsertion, SAH leaf collapse — and traversed by our own
 //! code).
 //!
 //! The vertices and the ray/triangle test are f64; the test is watertight (Woop, Benthin &
-//! Wald, "Watertight Ray/Triangle Intersection", JCGT 2(1), 2013; [`watertight`]): a ray through
+//! Wald, "Watertight Ray/Triangle Intersection", JCGT 2(1), 2013; `mesh/watertight.rs`): a ray through
 //! an edge shared by two triangles hits at least one of them, so no shadow ray leaks through the
 //! seams of a closed mesh. The BVH boxes are f32: the triangles' f64 bounds padded by
 //! [`BOX_PADDING`] (relative) and rounded outwards, and the f64 ray is converted with outward
 //! rounding so that the f32 box tests never skip a box the f64 ray meets (the argument is in
-//! [`bvh`]). Shadow rays stop at the first triangle hit in `(tmin, tmax)`. Self-intersection is
+//! `mesh/bvh.rs`). Shadow rays stop at the first triangle hit in `(tmin, tmax)`. Self-intersection is
 //! the caller's concern: shadow rays leaving a mesh surface start at an offset of
 //! [`MESH_RAY_OFFSET`] (relative) along the normal.
 
@@ -33,7 +33,7 @@ pub const MESH_RAY_OFFSET: f64 = 1e-4;
 /// The relative padding (of the largest absolute coordinate, plus one) of the BVH boxes. The f32
 /// conversion needs none (it rounds outwards). The f64 triangle test can report a hit a few
 /// ulps of the coordinates outside the exact triangle; the traversal's relative margin (2⁻²⁰ of
-/// the distance, see [`bvh`]) covers that except next to the ray origin, and the padding covers
+/// the distance, see `mesh/bvh.rs`) covers that except next to the ray origin, and the padding covers
 /// it there.
 pub const BOX_PADDING: f64 = 1e-6;
 
@@ -180,7 +180,7 @@ impl TriangleMesh {
     }
 
     /// The ray converted for the BVH, when the conversion is conservative for it (see
-    /// [`bvh`]); else the queries test every triangle.
+    /// `mesh/bvh.rs`); else the queries test every triangle.
     #[inline(always)]
     fn box_ray(&self, ray: &Ray) -> Option<BoxRay> {
         BoxRay::usable(ray.origin, ray.dir, ray.tmin, self.extent)

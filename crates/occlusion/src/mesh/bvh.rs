@@ -7,9 +7,12 @@
 //! parallel reinsertion (Meister & Bittner, "Parallel Reinsertion for Bounding Volume Hierarchy
 //! Optimization", Eurographics 2018) and an SAH leaf collapse. Each node of the wide tree takes
 //! the children of a binary node and repeatedly opens the one with the largest surface area
-//! until it has `W` (Wald, Benthin & Boulos, "Getting Rid of Packets", RT 2008, §3). The child
-//! boxes of a node are stored plane by plane (`[lo x; hi x; …]`, `W` lanes each), so one node
-//! test is a few 4-wide f32 operations per plane, which the compiler vectorises.
+//! until it has `W` (a greedy collapse; wide BVHs for single-ray SIMD traversal are those of
+//! Wald, Benthin & Boulos, "Getting Rid of Packets", RT 2008, and Dammertz, Hanika & Keller,
+//! "Shallow Bounding Volume Hierarchies for Fast SIMD Ray Tracing of Incoherent Rays", EGSR
+//! 2008). The child boxes of a node are stored plane by plane (`[lo x; hi x; …]`, `W` lanes
+//! each), so one node test is a few 4-wide f32 operations per plane, which the compiler
+//! vectorises.
 //!
 //! A single ray's traversal is one chain of dependent steps (load a node, test its boxes, pick
 //! the next node), so its speed is the latency of a step times the number of steps: a wide node
