@@ -2,15 +2,15 @@
 //! (`mesh/bvh.rs`: built by obvhs — PLOC, reinsertion, SAH leaf collapse — and traversed by our own
 //! code).
 //!
-//! The vertices and the ray/triangle test are f64; the test is watertight (Woop, Benthin &
-//! Wald, "Watertight Ray/Triangle Intersection", JCGT 2(1), 2013; `mesh/watertight.rs`): a ray through
-//! an edge shared by two triangles hits at least one of them, so no shadow ray leaks through the
-//! seams of a closed mesh. The BVH boxes are f32: the triangles' f64 bounds padded by
-//! [`BOX_PADDING`] (relative) and rounded outwards, and the f64 ray is converted with outward
-//! rounding so that the f32 box tests never skip a box the f64 ray meets (the argument is in
-//! `mesh/bvh.rs`). Shadow rays stop at the first triangle hit in `(tmin, tmax)`. Self-intersection is
-//! the caller's concern: shadow rays leaving a mesh surface start at an offset of
-//! [`MESH_RAY_OFFSET`] (relative) along the normal.
+//! The vertices and the ray/triangle test are f64; the test is watertight (Woop, Benthin & Wald,
+//! "Watertight Ray/Triangle Intersection", JCGT 2(1), 2013; `mesh/watertight.rs`): a ray through an
+//! edge shared by two triangles hits at least one of them, so no shadow ray leaks through the seams
+//! of a closed mesh. The BVH boxes are f32: the triangles' f64 bounds padded by [`BOX_PADDING`]
+//! (relative) and rounded outwards, and the f64 ray is converted with outward rounding so that the
+//! f32 box tests never skip a box the f64 ray meets (the argument is in `mesh/bvh.rs`). Shadow rays
+//! stop at the first triangle hit in `(tmin, tmax)`. Self-intersection is the caller's concern:
+//! shadow rays leaving a mesh surface start at an offset of [`MESH_RAY_OFFSET`] (relative) along
+//! the normal.
 
 mod bvh;
 mod watertight;
@@ -31,9 +31,9 @@ use crate::shapes::{Ray, ShapeHit};
 pub const MESH_RAY_OFFSET: f64 = 1e-4;
 
 /// The relative padding (of the largest absolute coordinate, plus one) of the BVH boxes. The f32
-/// conversion needs none (it rounds outwards). The f64 triangle test can report a hit a few
-/// ulps of the coordinates outside the exact triangle; the traversal's relative margin (2⁻²⁰ of
-/// the distance, see `mesh/bvh.rs`) covers that except next to the ray origin, and the padding covers
+/// conversion needs none (it rounds outwards). The f64 triangle test can report a hit a few ulps of
+/// the coordinates outside the exact triangle; the traversal's relative margin (2⁻²⁰ of the
+/// distance, see `mesh/bvh.rs`) covers that except next to the ray origin, and the padding covers
 /// it there.
 pub const BOX_PADDING: f64 = 1e-6;
 
