@@ -1,45 +1,68 @@
-//! Triangle meshes, loaded from Wavefront OBJ (`tobj`) and traced through a compressed wide
-//! BVH (`obvhs`'s CWBVH: Ylitie, Karras & Laine, "Efficient Incoherent Ray Traversal on GPUs
-//! Through Compressed Wide BVHs", HPG 2017, built with PLOC, Meister & Bittner 2018).
+//! Triangle meshes, loaded from Wavefront OBJ (`tobj`) and traced through an eight-wide BVH
+//! (`mesh/bvh.rs`: built by obvhs — PLOC, reinsertion, SAH leaf collapse — and traversed by our own
+//! code).
 //!
-//! The BVH is f32, since that is what obvhs works in: its boxes are the triangles' f64 bounds
-//! rounded outwards and padded by [`BOX_PADDING`] (relative), so that the f32 traversal of a
-//! ray converted at that boundary never skips a triangle the f64 ray meets. The ray/triangle
-//! test itself is f64 and watertight (Woop, Benthin & Wald, "Watertight Ray/Triangle
-//! Intersection", JCGT 2(1), 2013): a ray through an edge shared by two triangles hits at least
-//! one of them, so no shadow ray leaks through the seams of a closed mesh. Self-intersection is
-//! the caller's concern: shadow rays leaving a mesh surface start at an offset of
-//! [`MESH_RAY_OFFSET`] (relative) along the normal.
+//! The vertices and the ray/triangle test are f64; the test is watertight (Woop, Benthin & Wald,
+//! "Watertight Ray/Triangle Intersection", JCGT 2(1), 2013; `mesh/watertight.rs`): a ray through an
+//! edge shared by two triangles hits at least one of them, so no shadow ray leaks through the seams
+//! of a closed mesh. The BVH boxes are f32: the triangles' f64 bounds padded by [`BOX_PADDING`]
+//! (relative) and rounded outwards, and the f64 ray is converted with outward rounding so that the
+//! f32 box tests never skip a box the f64 ray meets (the argument is in `mesh/bvh.rs`). Shadow rays
+//! stop at the first triangle hit in `(tmin, tmax)`. Self-intersection is the caller's concern:
+//! shadow rays leaving a mesh surface start at an offset of [`MESH_RAY_OFFSET`] (relative) along
+//! the normal.
 
+mod bvh;
+mod watertight;
+
+use std::ops::Range;
 use std::path::Path;
-use std::time::Duration;
 
-use glam::{DVec3, Vec3A};
-use obvhs::BvhBuildParams;
+use glam::DVec3;
 use obvhs::aabb::Aabb;
-use obvhs::cwbvh::CwBvh;
-use obvhs::cwbvh::builder::build_cwbvh;
-use obvhs::ray::{Ray as BvhRay, RayHit};
 
+use self::bvh::{BoxRay, Visit, WideBvh, round_down, round_up};
+use self::watertight::WatertightRay;
 use crate::shapes::{Ray, ShapeHit};
 
-/// The relative offset along the normal for rays that leave a mesh surface: f32 triangles place
-/// their hit points within a few ulps (≈ 1e-7 relative) of the true surface, so 1e-4 relative
-/// to the scale of the coordinates clears them with a wide margin.
+/// The relative offset along the normal for rays that leave a mesh surface. The hit points of
+/// the f64 watertight test lie within a few f64 ulps of their triangle's plane, so 1e-4 relative
+/// to the scale of the coordinates is a wide margin.
 pub const MESH_RAY_OFFSET: f64 = 1e-4;
 
-/// The relative padding of the f32 bounding boxes (≈ 8 f32 ulps), which absorbs the rounding of
-/// ray origins and directions to f32 in the traversal.
+/// The relative padding (of the largest absolute coordinate, plus one) of the BVH boxes. The f32
+/// conversion needs none (it rounds outwards). The f64 triangle test can report a hit a few ulps of
+/// the coordinates outside the exact triangle; the traversal's relative margin (2⁻²⁰ of the
+/// distance, see `mesh/bvh.rs`) covers that except next to the ray origin, and the padding covers
+/// it there.
 pub const BOX_PADDING: f64 = 1e-6;
+
+/// The number of children of a BVH node.
+const WIDTH: usize = 8;
+/// The most triangles in a BVH leaf (the SAH collapse decides, up to this).
+const MAX_LEAF: u32 = 4;
+/// The cost of a node test relative to a triangle test, for the SAH leaf collapse.
+const TRAVERSAL_COST: f32 = 1.0;
 
 /// A triangle mesh with its BVH.
 #[derive(Clone, Debug)]
 pub struct TriangleMesh {
-    bvh: CwBvh,
+    bvh: WideBvh<WIDTH>,
+    /// The vertices in BVH order (f64).
+    vertices: Vec<[DVec3; 3]>,
     /// The unit geometric normals in the same order (f64).
     normals: Vec<DVec3>,
-    /// The vertices in the same order (f64).
-    vertices: Vec<[DVec3; 3]>,
+    /// The largest absolute coordinate of a vertex.
+    extent: f64,
+}
+
+/// The work one query did: nodes and triangles tested.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct TraversalCost {
+    /// BVH nodes tested (each tests the boxes of its children, up to eight).
+    pub nodes: usize,
+    /// Ray/triangle tests.
+    pub triangles: usize,
 }
 
 /// What is wrong with a set of triangles.
@@ -63,22 +86,21 @@ impl TriangleMesh {
         if kept.is_empty() {
             return Err(MeshDefect("no triangle with a non-zero area".into()));
         }
-        let scale = kept.iter().flatten().map(|v| v.abs().max_element()).fold(0.0, f64::max);
-        let pad = BOX_PADDING * (1.0 + scale);
+        let extent = kept.iter().flatten().map(|v| v.abs().max_element()).fold(0.0, f64::max);
+        let pad = BOX_PADDING * (1.0 + extent);
         let boxes: Vec<Aabb> = kept
             .iter()
             .map(|t| {
                 let lo = t[0].min(t[1]).min(t[2]) - pad;
                 let hi = t[0].max(t[1]).max(t[2]) + pad;
-                Aabb::new(round_down(lo), round_up(hi))
+                Aabb::new(lo.to_array().map(round_down).into(), hi.to_array().map(round_up).into())
             })
             .collect();
-        let bvh = build_cwbvh(&boxes, BvhBuildParams::medium_build(), &mut Duration::default());
-        let vertices: Vec<[DVec3; 3]> =
-            bvh.primitive_indices.iter().map(|&i| kept[i as usize]).collect();
+        let (bvh, order) = WideBvh::build(&boxes, MAX_LEAF, TRAVERSAL_COST);
+        let vertices: Vec<[DVec3; 3]> = order.iter().map(|&i| kept[i as usize]).collect();
         let normals =
             vertices.iter().map(|t| (t[1] - t[0]).cross(t[2] - t[0]).normalize()).collect();
-        Ok(TriangleMesh { bvh, normals, vertices })
+        Ok(TriangleMesh { bvh, vertices, normals, extent })
     }
 
     /// Loads the triangles of every object of an OBJ file (faces are triangulated), scaled by
@@ -141,46 +163,119 @@ impl TriangleMesh {
         &self.vertices
     }
 
-    fn bvh_ray(ray: &Ray) -> Option<BvhRay> {
-        // −0.0 components become +0.0: obvhs takes the octant from `d < 0` but the inverse
-        // direction from the sign bit, and a ray with a −0.0 component would miss every box.
-        let d = ray.dir.map(|c| if c == 0.0 { 0.0 } else { c }).as_vec3a();
-        let o: Vec3A = ray.origin.as_vec3a();
-        (o.is_finite() && d.is_finite() && d != Vec3A::ZERO).then(|| {
-            // The f32 interval is widened by the padding's worth so that it contains the f64 one.
-            let tmax =
-                if ray.tmax.is_finite() { (ray.tmax * (1.0 + 1e-6)) as f32 } else { f32::INFINITY };
-            BvhRay::new(o, d, 0.0, tmax)
-        })
+    /// The number of BVH nodes.
+    pub fn node_count(&self) -> usize {
+        self.bvh.node_count()
+    }
+
+    /// The watertight form of the ray, or `None` when it can hit nothing (non-finite or zero
+    /// direction, non-finite origin, empty or NaN interval).
+    #[inline(always)]
+    fn watertight(ray: &Ray) -> Option<WatertightRay> {
+        let valid = ray.origin.is_finite()
+            && ray.dir.is_finite()
+            && ray.dir != DVec3::ZERO
+            && ray.tmin < ray.tmax;
+        valid.then(|| WatertightRay::new(ray))
+    }
+
+    /// The ray converted for the BVH, when the conversion is conservative for it (see
+    /// `mesh/bvh.rs`); else the queries test every triangle.
+    #[inline(always)]
+    fn box_ray(&self, ray: &Ray) -> Option<BoxRay> {
+        BoxRay::usable(ray.origin, ray.dir, ray.tmin, self.extent)
+            .then(|| BoxRay::new(ray.origin, ray.dir, ray.tmin, ray.tmax))
     }
 
     /// True when the ray meets a triangle at some `t ∈ (tmin, tmax)` (stops at the first hit).
     #[inline]
     pub fn hits(&self, ray: &Ray) -> bool {
-        let Some(r) = Self::bvh_ray(ray) else { return false };
-        let w = WatertightRay::new(ray);
+        self.any_hit(ray, || {}, |_| {})
+    }
+
+    /// [`TriangleMesh::hits`], adding the work it did to `cost`.
+    pub fn hits_counting(&self, ray: &Ray, cost: &mut TraversalCost) -> bool {
+        let (mut nodes, mut triangles) = (0, 0);
+        let hit = self.any_hit(ray, || nodes += 1, |n| triangles += n);
+        cost.nodes += nodes;
+        cost.triangles += triangles;
+        hit
+    }
+
+    /// [`TriangleMesh::hits`] without the BVH: every triangle is tested. The reference the BVH
+    /// is checked against.
+    pub fn hits_every_triangle(&self, ray: &Ray) -> bool {
+        let Some(w) = Self::watertight(ray) else { return false };
+        self.vertices.iter().any(|t| w.hit_within(t, ray.tmin, ray.tmax).is_some())
+    }
+
+    /// The shadow-ray query; `node` is called for each node tested, `triangles` with the number
+    /// of triangles of each leaf tested.
+    #[inline(always)]
+    fn any_hit(&self, ray: &Ray, node: impl FnMut(), mut triangles: impl FnMut(usize)) -> bool {
+        let Some(w) = Self::watertight(ray) else { return false };
+        let Some(b) = self.box_ray(ray) else {
+            triangles(self.vertices.len());
+            return self.hits_every_triangle(ray);
+        };
+        let (tmin, tmax) = (ray.tmin, ray.tmax);
         let vertices = &self.vertices;
-        !self.bvh.ray_traverse_miss(r, |_, id| match w.intersect(&vertices[id]) {
-            Some(t) if t > ray.tmin && t < ray.tmax => 0.0,
-            _ => f32::INFINITY,
+        // A plain loop, inlined into the traversal: a call (`Iterator::any` is not inlined)
+        // would spill the ray's vector registers at every leaf.
+        self.bvh.traverse(&b, node, |range, _| {
+            triangles(range.len());
+            for t in &vertices[range] {
+                if w.hit_within(t, tmin, tmax).is_some() {
+                    return Visit::Stop;
+                }
+            }
+            Visit::Continue
         })
+    }
+
+    /// The nearest hit among the triangles `range` that is nearer than `best`.
+    #[inline(always)]
+    fn nearest(
+        &self,
+        w: &WatertightRay,
+        ray: &Ray,
+        range: Range<usize>,
+        mut best: Option<(f64, usize)>,
+    ) -> Option<(f64, usize)> {
+        for i in range {
+            let tmax = best.map_or(ray.tmax, |b| b.0);
+            if let Some(t) = w.hit_within(&self.vertices[i], ray.tmin, tmax) {
+                best = Some((t, i));
+            }
+        }
+        best
     }
 
     /// The nearest intersection with `t ∈ (tmin, tmax)` and the triangle's geometric normal.
     pub fn intersect(&self, ray: &Ray) -> Option<ShapeHit> {
-        let r = Self::bvh_ray(ray)?;
-        let w = WatertightRay::new(ray);
-        let vertices = &self.vertices;
-        let mut best: Option<(f64, usize)> = None;
-        let mut hit = RayHit::none();
-        self.bvh.ray_traverse(r, &mut hit, |_, id| match w.intersect(&vertices[id]) {
-            Some(t) if t > ray.tmin && t < ray.tmax && best.is_none_or(|b| t < b.0) => {
-                best = Some((t, id));
-                // Rounded up, so that the traversal never prunes a nearer f64 hit.
-                (t * (1.0 + 1e-6)) as f32
-            }
-            _ => f32::INFINITY,
-        });
+        let w = Self::watertight(ray)?;
+        let Some(b) = self.box_ray(ray) else { return self.intersect_every_triangle(ray) };
+        let mut best = None;
+        self.bvh.traverse(
+            &b,
+            || {},
+            |range, bound| {
+                best = self.nearest(&w, ray, range, best);
+                if let Some((t, _)) = best {
+                    // Rounded up: the traversal never prunes a box holding a nearer hit.
+                    *bound = round_up(t);
+                }
+                Visit::Continue
+            },
+        );
+        best.map(|(t, id)| ShapeHit { t, normal: self.normals[id] })
+    }
+
+    /// [`TriangleMesh::intersect`] without the BVH: every triangle is tested (ties go to the
+    /// first triangle in BVH order, as in the BVH query when the two share a leaf).
+    pub fn intersect_every_triangle(&self, ray: &Ray) -> Option<ShapeHit> {
+        let w = Self::watertight(ray)?;
+        let best = self.nearest(&w, ray, 0..self.vertices.len(), None);
         best.map(|(t, id)| ShapeHit { t, normal: self.normals[id] })
     }
 
@@ -195,79 +290,7 @@ impl TriangleMesh {
 
     /// The largest absolute coordinate of a vertex (the scale for ray offsets).
     pub fn extent(&self) -> f64 {
-        self.vertices.iter().flatten().map(|v| v.abs().max_element()).fold(0.0, f64::max)
-    }
-}
-
-/// The largest f32 not above each component.
-fn round_down(v: DVec3) -> Vec3A {
-    let f = |x: f64| {
-        let y = x as f32;
-        if (y as f64) > x { y.next_down() } else { y }
-    };
-    Vec3A::new(f(v.x), f(v.y), f(v.z))
-}
-
-/// The smallest f32 not below each component.
-fn round_up(v: DVec3) -> Vec3A {
-    let f = |x: f64| {
-        let y = x as f32;
-        if (y as f64) < x { y.next_up() } else { y }
-    };
-    Vec3A::new(f(v.x), f(v.y), f(v.z))
-}
-
-/// A ray prepared for the watertight test of Woop, Benthin & Wald (2013): the axes permuted so
-/// that the dominant direction component is z, and the shear that maps the direction to +z.
-struct WatertightRay {
-    origin: DVec3,
-    k: [usize; 3],
-    shear: DVec3,
-}
-
-impl WatertightRay {
-    fn new(ray: &Ray) -> WatertightRay {
-        let d = ray.dir;
-        let a = d.abs();
-        let kz = if a.x > a.y {
-            if a.x > a.z { 0 } else { 2 }
-        } else if a.y > a.z {
-            1
-        } else {
-            2
-        };
-        let (mut kx, mut ky) = ((kz + 1) % 3, (kz + 2) % 3);
-        // Keep the winding: swap when the dominant component is negative.
-        if d[kz] < 0.0 {
-            std::mem::swap(&mut kx, &mut ky);
-        }
-        let shear = DVec3::new(d[kx] / d[kz], d[ky] / d[kz], 1.0 / d[kz]);
-        WatertightRay { origin: ray.origin, k: [kx, ky, kz], shear }
-    }
-
-    /// The ray parameter of the hit with the triangle, if any (`t` may be negative).
-    #[inline]
-    fn intersect(&self, tri: &[DVec3; 3]) -> Option<f64> {
-        let [kx, ky, kz] = self.k;
-        let s = self.shear;
-        let a = tri[0] - self.origin;
-        let b = tri[1] - self.origin;
-        let c = tri[2] - self.origin;
-        let (ax, ay) = (a[kx] - s.x * a[kz], a[ky] - s.y * a[kz]);
-        let (bx, by) = (b[kx] - s.x * b[kz], b[ky] - s.y * b[kz]);
-        let (cx, cy) = (c[kx] - s.x * c[kz], c[ky] - s.y * c[kz]);
-        let u = cx * by - cy * bx;
-        let v = ax * cy - ay * cx;
-        let w = bx * ay - by * ax;
-        if (u < 0.0 || v < 0.0 || w < 0.0) && (u > 0.0 || v > 0.0 || w > 0.0) {
-            return None;
-        }
-        let det = u + v + w;
-        if det == 0.0 {
-            return None;
-        }
-        let t = u * (s.z * a[kz]) + v * (s.z * b[kz]) + w * (s.z * c[kz]);
-        Some(t / det)
+        self.extent
     }
 }
 
@@ -353,6 +376,114 @@ mod tests {
             assert!((brute - 3.65).abs() < 0.01, "φ = {phi}: brute force {brute}");
             assert_eq!(m.intersect(&ray).map(|h| h.t), Some(brute), "φ = {phi}");
         }
+    }
+
+    /// A wavy height field of 2 n² triangles over [−1, 1]², scaled and translated.
+    fn wavy_grid(n: usize, scale: f64, translate: DVec3) -> TriangleMesh {
+        let p = |i: usize, j: usize| {
+            let (x, y) = (-1.0 + 2.0 * i as f64 / n as f64, -1.0 + 2.0 * j as f64 / n as f64);
+            DVec3::new(x, y, 0.3 * (3.0 * x).sin() * (2.0 * y).cos()) * scale + translate
+        };
+        let mut tris = Vec::new();
+        for i in 0..n {
+            for j in 0..n {
+                tris.push([p(i, j), p(i + 1, j), p(i + 1, j + 1)]);
+                tris.push([p(i, j), p(i + 1, j + 1), p(i, j + 1)]);
+            }
+        }
+        TriangleMesh::new(&tris).unwrap()
+    }
+
+    /// The BVH queries give exactly the brute-force answers (every triangle tested) on rays of
+    /// every kind: random, aimed at vertices and at points of edges (where the watertight test
+    /// decides between neighbours), leaving the surface, axis-aligned from origins in the
+    /// planes of the boxes, from far away, bounded at exactly the brute-force hit distance or
+    /// one ulp past it — on meshes at scales 1e-5, 1 and 1e5 (translated by 20 times their
+    /// size).
+    #[test]
+    fn bvh_agrees_with_every_triangle_on_rays_of_every_kind() {
+        use rand::{RngExt, SeedableRng};
+        let torus = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../data/scenes/meshes/torus.obj");
+        let meshes = [
+            TriangleMesh::load_obj(&torus, 1.0, DVec3::ZERO).unwrap(),
+            wavy_grid(30, 1.0, DVec3::ZERO),
+            wavy_grid(30, 1e-5, DVec3::new(2e-4, -2e-4, 1e-4)),
+            wavy_grid(30, 1e5, DVec3::new(2e6, 1e6, -2e6)),
+        ];
+        let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(17);
+        let (mut rays, mut hits) = (0, 0);
+        for mesh in &meshes {
+            let tris = mesh.triangles();
+            let (lo, hi) = tris
+                .iter()
+                .flatten()
+                .fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), v| {
+                    (lo.min(*v), hi.max(*v))
+                });
+            let size = (hi - lo).max_element();
+            let random_point = |rng: &mut rand_pcg::Pcg64Mcg, spread: f64| {
+                let u = DVec3::new(rng.random(), rng.random(), rng.random());
+                (lo + hi) / 2.0 + (u - 0.5) * spread * size
+            };
+            let mut check = |ray: Ray| {
+                let brute = mesh.intersect_every_triangle(&ray).map(|h| h.t);
+                assert_eq!(mesh.intersect(&ray).map(|h| h.t), brute, "{ray:?}");
+                assert_eq!(mesh.hits(&ray), brute.is_some(), "{ray:?}");
+                assert_eq!(mesh.hits_every_triangle(&ray), brute.is_some(), "{ray:?}");
+                rays += 1;
+                hits += brute.is_some() as usize;
+                brute
+            };
+            for k in 0..2400 {
+                let tri = tris[rng.random_range(0..tris.len())];
+                // Some origins far away: 200 sizes (the BVH), 10⁸ sizes (every triangle).
+                let spread = match k % 16 {
+                    0 | 8 => 200.0,
+                    4 => 1e8,
+                    _ => 2.0,
+                };
+                let o = random_point(&mut rng, spread);
+                let target = match k % 4 {
+                    0 => tri[rng.random_range(0..3)],
+                    1 => {
+                        let (a, b) = (tri[0], tri[rng.random_range(1..3)]);
+                        a + (b - a) * rng.random::<f64>()
+                    }
+                    2 => random_point(&mut rng, 1.0),
+                    _ => (tri[0] + tri[1] + tri[2]) / 3.0,
+                };
+                let mut ray = Ray::new(o, target - o);
+                if k % 4 == 3 {
+                    // Leaving the surface at the centroid, to either side.
+                    let n = (tri[1] - tri[0]).cross(tri[2] - tri[0]).normalize();
+                    let side = if rng.random_bool(0.5) { 1.0 } else { -1.0 };
+                    let u = glam::DVec2::new(rng.random(), rng.random());
+                    let local = brdf::warp::sample_cosine_hemisphere(u);
+                    let n = side * n;
+                    ray = Ray::new(
+                        target + MESH_RAY_OFFSET * size * n,
+                        brdf::geometry::Frame::from_axis(n).from_frame(local),
+                    );
+                }
+                if let Some(t) = check(ray) {
+                    check(Ray { tmax: t, ..ray });
+                    check(Ray { tmax: t.next_up(), ..ray });
+                    check(Ray { tmin: t, ..ray });
+                    check(Ray { tmin: -t, ..ray }); // behind the origin too: every triangle
+                }
+                // Axis-aligned, from an origin sharing coordinates with a vertex: the ray lies
+                // in the planes of boxes (0 · ∞ in the slab test).
+                let v = tri[rng.random_range(0..3)];
+                let a = rng.random_range(0..3);
+                let mut o = v;
+                o[a] = if rng.random_bool(0.5) { lo[a] - size } else { hi[a] + size };
+                let mut d = DVec3::ZERO;
+                d[a] = (v[a] - o[a]).signum();
+                check(Ray::new(o, d));
+            }
+        }
+        assert!(rays > 20_000 && hits > rays / 3, "{hits} hits of {rays} rays");
     }
 
     #[test]
