@@ -275,6 +275,12 @@ pub fn max_albedo(
         max_evaluations: config.max_evaluations / 100,
         ..config.without_cross_check().with_rel_tol(config.rel_tol.max(1e-9))
     };
+    // An integrand that cannot reach 1e-9 within that budget (it ran out at normal incidence)
+    // is searched at 1e-5: its integrals are no more precise than their budget allows anyway,
+    // and the adaptive rules then stop at their first levels instead of their last (a tenth of
+    // the cost on nearest-bin MERL data). Integrands that converge are searched as before.
+    let probe = albedo(model, 0.0, 0.0, &fast)?;
+    let fast = if probe.converged { fast } else { fast.with_rel_tol(config.rel_tol.max(1e-5)) };
     let f = |t: f64, p: f64| albedo(model, t, p, &fast);
     let s = search_max(&f, Albedo::max_channel, |a| a.error_estimate, model.is_isotropic())?;
     let at = albedo(model, s.theta_o, s.phi_o, config)?;
