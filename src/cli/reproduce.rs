@@ -104,12 +104,7 @@ fn convergence_section(
     write_plots(&study, notes_estimators, &plot_title, &ctx.path(&main))?;
     let all = format!("{name}-all.png");
     write_plots(&study, all_estimators, &plot_title, &ctx.path(&all))?;
-    let csv = format!("{name}.csv");
-    let text = study.to_csv();
-    brdf::io::write_atomic(&ctx.path(&csv), |w| w.write_all(text.as_bytes()))?;
-    let json = format!("{name}.json");
-    let text = format!("{:#}\n", study_json(&study, ctx.seed));
-    brdf::io::write_atomic(&ctx.path(&json), |w| w.write_all(text.as_bytes()))?;
+    let (csv, json) = write_study_data(ctx, name, &study)?;
     let slopes: Vec<String> = study
         .curves
         .iter()
@@ -262,6 +257,24 @@ fn cell(
         write_image(&img, &[p.to_path_buf()])?;
     }
     Ok(GridImage { width: img.width, height: img.height, rgb: img.to_srgb8(), caption })
+}
+
+/// Writes `text` to the output file `name` (atomically).
+fn write_text(ctx: &Context, name: &str, text: &str) -> Result<(), CliError> {
+    brdf::io::write_atomic(&ctx.path(name), |w| w.write_all(text.as_bytes()))?;
+    Ok(())
+}
+
+/// Writes a study's data as `{name}.csv` and `{name}.json`; returns the two file names.
+fn write_study_data(
+    ctx: &Context,
+    name: &str,
+    study: &occlusion::Study,
+) -> Result<(String, String), CliError> {
+    let (csv, json) = (format!("{name}.csv"), format!("{name}.json"));
+    write_text(ctx, &csv, &study.to_csv())?;
+    write_text(ctx, &json, &format!("{:#}\n", study_json(study, ctx.seed)))?;
+    Ok((csv, json))
 }
 
 fn write_grid(ctx: &Context, name: &str, grid: &ImageGrid) -> Result<(), CliError> {

@@ -18,9 +18,9 @@ use occlusion::{
     StudyConfig, Technique,
 };
 
-use super::{Context, Section};
+use super::{Context, Section, write_study_data};
 use crate::cli::CliError;
-use crate::cli::converge::{study_json, study_with_progress, write_plots};
+use crate::cli::converge::{study_with_progress, write_plots};
 use crate::cli::render::{render_with_progress, write_image};
 use crate::plot::{self, GridImage, ImageGrid};
 
@@ -235,12 +235,7 @@ pub(super) fn convergence(ctx: &Context) -> Result<Section, CliError> {
             let name = format!("env-convergence-{tag}");
             let title = format!("{mat_name} under the {light_name} at `{POINT}`");
             write_plots(&study, &main, &title, &ctx.path(&format!("{name}.png")))?;
-            let csv = format!("{name}.csv");
-            let text = study.to_csv();
-            brdf::io::write_atomic(&ctx.path(&csv), |w| w.write_all(text.as_bytes()))?;
-            let json = format!("{name}.json");
-            let text = format!("{:#}\n", study_json(&study, ctx.seed));
-            brdf::io::write_atomic(&ctx.path(&json), |w| w.write_all(text.as_bytes()))?;
+            let (csv, json) = write_study_data(ctx, &name, &study)?;
             files.push((
                 format!("{name}.png"),
                 format!("{title}: RMSE over {} runs versus N", study.runs),

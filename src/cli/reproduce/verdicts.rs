@@ -12,7 +12,7 @@ use verify::integrate::{Domain, IntegrationConfig};
 use verify::normalize::{energy_constant, lobe_constant};
 use verify::{CheckConfig, CheckName, VerifyReport, verify_model};
 
-use super::{Context, Section, write_grid};
+use super::{Context, Section, write_grid, write_text};
 use crate::cli::CliError;
 use crate::cli::progress;
 use crate::plot::{self, GridImage, ImageGrid, LineChart, Scale, Series};
@@ -354,9 +354,4 @@ fn short_name(c: CheckName) -> &'static str {
         CheckName::SampleWeight => "weights",
         CheckName::PdfSupport => "pdf support",
     }
-}
-
-fn write_text(ctx: &Context, name: &str, text: &str) -> Result<(), CliError> {
-    brdf::io::write_atomic(&ctx.path(name), |w| w.write_all(text.as_bytes()))?;
-    Ok(())
 }
