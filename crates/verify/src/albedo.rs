@@ -277,8 +277,8 @@ pub fn max_albedo(
     };
     // An integrand that cannot reach 1e-9 within that budget (it ran out at normal incidence)
     // is searched at 1e-5: its integrals are no more precise than their budget allows anyway,
-    // and the adaptive rules then stop at their first levels instead of their last (a tenth of
-    // the cost on nearest-bin MERL data). Integrands that converge are searched as before.
+    // and the adaptive rules then stop at lower levels (measured on nearest-bin MERL data: the
+    // search 15 % faster, the same maximum). Integrands that converge are searched as before.
     let probe = albedo(model, 0.0, 0.0, &fast)?;
     let fast = if probe.converged { fast } else { fast.with_rel_tol(config.rel_tol.max(1e-5)) };
     let f = |t: f64, p: f64| albedo(model, t, p, &fast);
@@ -287,6 +287,7 @@ pub fn max_albedo(
     Ok(MaxAlbedo {
         at,
         scan: s.scan.into_iter().map(|x| x.2).collect(),
-        albedos_computed: s.evaluations + 1,
+        // The probe, the search's, and the final one.
+        albedos_computed: s.evaluations + 2,
     })
 }

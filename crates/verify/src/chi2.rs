@@ -9,8 +9,8 @@
 //!   statistical fluctuation √E of the cell's count, so the integration gets more accurate as
 //!   N grows. A model whose density is smooth between the lines of a grid
 //!   ([`Brdf::pdf_grid`]: tables, the MERL sampler) has each cell cut along those lines and
-//!   every piece integrated in (θ, φ) by a 6×6 Gauss rule, exact for its piecewise-constant
-//!   density; ∫ pdf then comes from the grid integration too (to ~1e-15).
+//!   every piece integrated in (θ, φ) by a 6×6 Gauss rule, accurate to rounding for its
+//!   piecewise-smooth density; ∫ pdf then comes from the grid integration too (to ~1e-15).
 //!   Mitsuba's fixed 4×4 trapezoid points per cell reject correct Beckmann and GGX
 //!   samplers at 10⁷ samples (measured for this project); a relative error δ per cell adds
 //!   about δ²·N to the statistic, which this tolerance keeps far below its spread √(2·dof).
@@ -184,8 +184,9 @@ fn cell_probability(
 /// ∫ pdf over one cell for a model whose density is smooth between the lines of an
 /// [`IncidentGrid`] (a table's piecewise-constant sampling density): the cell is cut along the
 /// grid's lines, and each piece is integrated in (θ, φ), with the Jacobian sin θ, by a tensor
-/// 6-point Gauss–Legendre rule — exact for a density constant in (θ, φ) per piece, where
-/// adaptive bisection would chase the jumps until its budget ran out.
+/// 6-point Gauss–Legendre rule — accurate to rounding for the tables' densities, which are
+/// c·cos θ inside each piece, where adaptive bisection would chase the jumps between pieces
+/// until its budget ran out.
 fn cell_probability_on_grid(
     pdf: &(impl Fn(DVec3) -> f64 + ?Sized),
     grid: &IncidentGrid,

@@ -91,7 +91,8 @@ pub struct IntegrationConfig {
     /// result is then marked `exhausted` and its error estimate says how good it is): kinks
     /// that no panel follows, as in interpolated tables, would otherwise cost without bound.
     /// Panels already begun are finished, so a pass that never converges (nearest-bin
-    /// measured data) spends 5–100× this (see [`integrate`]'s outer and inner rules).
+    /// measured data) spends several times this: 5× at the default budget and 100–150× at a
+    /// hundredth of it on MERL data (each outer point of a begun panel gets its inner integral).
     pub max_evaluations: u64,
 }
 
