@@ -18,6 +18,9 @@ use crate::directions::fibonacci;
 const SCAN_POINTS: usize = 2048;
 /// A peak is a lobe worth splitting around when max |g| exceeds this many times the mean.
 const PEAKEDNESS: f64 = 3.0;
+/// Half-widths below this (radians) are jumps, not lobes (a cosⁿ lobe this narrow has
+/// n ≈ 10¹²).
+const MIN_LOBE_WIDTH: f64 = 1e-6;
 
 /// The lobe of `g`, or `None` when `g` is broad (no direction stands out) or zero.
 pub(crate) fn discover<F: Fn(DVec3) -> f64 + ?Sized>(
@@ -54,7 +57,15 @@ pub(crate) fn discover<F: Fn(DVec3) -> f64 + ?Sized>(
         .iter()
         .map(|q| half_width(g, axis, peak, q * PI, upper))
         .fold(f64::INFINITY, f64::min);
-    Some(LobeHint { axis, width: width.clamp(1e-7, std::f64::consts::FRAC_PI_2) })
+    if width < MIN_LOBE_WIDTH {
+        // |g| falls to e^{-1/2} of its maximum within a micro-radian: the maximum sits on a
+        // jump (the edge of the support, a step), not on a lobe. A frame around it would tilt
+        // the panels across the jump by the search's last step (measured: a half-plane step
+        // through the normal then integrated 2.6e-9 off, its error estimate saying 3e-14),
+        // while the local frame and the support splitting follow it.
+        return None;
+    }
+    Some(LobeHint { axis, width: width.min(std::f64::consts::FRAC_PI_2) })
 }
 
 /// `axis` rotated by `angle` towards the tangent direction at azimuth `psi`.

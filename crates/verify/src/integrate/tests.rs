@@ -186,3 +186,17 @@ fn unhinted_broad_lobes_with_kinks() {
     assert!((out.value - 0.40599852069615294).abs() < 1e-9 * 0.406, "{out:?}");
     assert!(out.converged, "{out:?}");
 }
+
+/// A step on a plane through the normal, f = 2/π on the half-hemisphere y > 0 (albedo exactly 1:
+/// the half-disc of the projected hemisphere has area π/2). Its maximum lies on the jump, and
+/// the peak search must not take it for a lobe: around a frame tilted by the search's last step
+/// the integral came out 2.6e-9 off with an error estimate of 3e-14.
+#[test]
+fn a_maximum_on_a_jump_is_not_a_lobe() {
+    let g = |w: DVec3| if w.z > 0.0 && w.y > 0.0 { 2.0 / PI * w.z } else { 0.0 };
+    let trap = super::trap::Trap::new(&g);
+    assert_eq!(super::peak::discover(&trap, Domain::UpperHemisphere), None);
+    let r = integrate(&g, Domain::UpperHemisphere, None, &config()).unwrap();
+    assert!((r.value - 1.0).abs() < 1e-13, "{r:?}");
+    assert!((r.value - 1.0).abs() <= r.error_estimate.max(1e-15), "{r:?}");
+}
