@@ -7,7 +7,7 @@ use std::process::ExitCode;
 
 use verify::checks::Figures;
 use verify::integrate::{CrossCheck, IntegrationConfig};
-use verify::{CheckConfig, CheckName, VerifyReport, checks_for, run_check};
+use verify::{CheckConfig, CheckName, VerifyReport, checks_for};
 
 use super::args::load_model;
 use super::batch::{Shard, run_jsonl, single_model};
@@ -128,18 +128,12 @@ pub fn run(a: VerifyArgs) -> Result<ExitCode, CliError> {
     let model = load_model(single_model(&a.models)?)?;
     let checks = checks_of(model.as_ref()).map_err(CliError::Input)?;
     let bar = progress::steps(checks.len() as u64);
-    let mut reports = Vec::new();
-    for &c in &checks {
-        bar.set_message(c.as_str());
-        reports.push(run_check(model.as_ref(), c, &config));
+    bar.set_message("checks running in parallel");
+    let report = verify::verify_model_with(model.as_ref(), &checks, &config, &|r| {
+        bar.set_message(format!("{} done", r.name.as_str()));
         bar.inc(1);
-    }
+    });
     bar.finish_and_clear();
-    let report = VerifyReport {
-        model: model.name(),
-        passed: reports.iter().all(|r| r.passed),
-        checks: reports,
-    };
     if let Some(dir) = &a.plot_dir {
         for r in &report.checks {
             let (name, tests) = match &r.figures {

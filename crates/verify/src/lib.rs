@@ -47,4 +47,5 @@ pub mod tolerance;
 
 pub use checks::{
     CheckConfig, CheckName, CheckReport, VerifyReport, checks_for, run_check, verify_model,
+    verify_model_with,
 };

@@ -389,3 +389,48 @@ fn a_table_with_a_wrong_pdf_fails_on_its_grid() {
     let untilted = TiltedPdf { inner: example_table(), tilt: 0.0 };
     assert_passes(&untilted, CheckName::Sampling);
 }
+
+/// `verify_model` runs the checks concurrently and computes ∫ pdf once for
+/// `pdf_normalization` and `sampling`: its reports are those of each check run alone, in the
+/// order asked, on a model both checks fail (a pdf 2 % too large), a correct one, and an
+/// anisotropic one.
+#[test]
+fn verify_model_reports_are_those_of_each_check_alone() {
+    let config = CheckConfig { samples: 100_000, random_pairs: 2_000, ..config() };
+    let models: Vec<Box<dyn Brdf>> = vec![
+        Box::new(ScaledPdf { inner: phong(10.0, PhongNormalization::Lobe), scale: 1.02 }),
+        Box::new(phong(30.0, PhongNormalization::Energy)),
+        Box::new(AnisotropicLambertian(0.5)),
+    ];
+    let mut checks = CheckName::ALL.to_vec();
+    checks.reverse();
+    for m in &models {
+        let together = verify::verify_model(m.as_ref(), &checks, &config);
+        let alone: Vec<CheckReport> =
+            checks.iter().map(|&c| run_check(m.as_ref(), c, &config)).collect();
+        // Compared as text: a failed test's statistic is NaN, which `==` never equals.
+        for (t, a) in together.checks.iter().zip(&alone) {
+            assert!(format!("{t:?}") == format!("{a:?}"), "{} {}", m.name(), a.name.as_str());
+        }
+        assert_eq!(together.checks.len(), alone.len());
+        assert_eq!(together.passed, alone.iter().all(|r| r.passed));
+    }
+    // The scaled pdf fails the checks that look at the pdf's scale, and only those.
+    let scaled = verify::verify_model(models[0].as_ref(), &CheckName::ALL, &config);
+    let failed: Vec<CheckName> =
+        scaled.checks.iter().filter(|r| !r.passed).map(|r| r.name).collect();
+    let expected = [CheckName::PdfNormalization, CheckName::Sampling, CheckName::SampleWeight];
+    assert_eq!(failed, expected.to_vec());
+}
+
+/// The pole is one outgoing direction whatever its azimuth: an anisotropic model is tested at
+/// 7 directions for the 4 polar angles, not 8 (two identical tests at θo = 0).
+#[test]
+fn the_pole_is_tested_once_for_an_anisotropic_model() {
+    let m = AnisotropicLambertian(0.5);
+    let wos = config().outgoing_directions(&m);
+    assert_eq!(wos.len(), 2 * config().theta_o_deg.len() - 1, "{wos:?}");
+    assert_eq!(wos.iter().filter(|w| **w == DVec3::Z).count(), 1);
+    let iso = Lambertian::new(Rgb::ONE).unwrap();
+    assert_eq!(config().outgoing_directions(&iso).len(), config().theta_o_deg.len());
+}

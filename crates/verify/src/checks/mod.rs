@@ -8,6 +8,7 @@
 pub mod energy;
 pub mod masking;
 pub mod ndf_normalization;
+pub mod pdf_integral;
 pub mod pdf_normalization;
 pub mod pdf_support;
 pub mod positivity;
@@ -21,10 +22,12 @@ pub mod white_furnace;
 
 use brdf::Brdf;
 use glam::DVec3;
+use rayon::prelude::*;
 
 use crate::integrate::IntegrationConfig;
 use crate::tolerance::{Scale, Tolerances};
 
+pub use pdf_integral::{PdfIntegrals, pdf_integral};
 pub use verdict::{CheckName, CheckReport, Figures, NotApplicable, VerifyReport};
 
 /// Tolerances and effort of the checks. The defaults are the ones `brdfkit verify` uses.
@@ -93,12 +96,16 @@ impl CheckConfig {
 
     /// The outgoing directions of the per-direction tests: each θo at φo = 0, and at a second
     /// azimuth when the model is not isotropic.
+    /// The pole (θo = 0) is one direction whatever its azimuth: it is listed once.
     pub fn outgoing_directions(&self, model: &dyn Brdf) -> Vec<DVec3> {
         let phis: &[f64] = if model.is_isotropic() { &[0.0] } else { &[0.0, 1.1] };
         let mut out = Vec::new();
         for &t in &self.theta_o_deg {
             for &p in phis {
-                out.push(brdf::geometry::spherical_direction(t.to_radians(), p));
+                let wo = brdf::geometry::spherical_direction(t.to_radians(), p);
+                if !out.contains(&wo) {
+                    out.push(wo);
+                }
             }
         }
         out
@@ -107,12 +114,27 @@ impl CheckConfig {
 
 /// Runs one check.
 pub fn run_check(model: &dyn Brdf, name: CheckName, config: &CheckConfig) -> CheckReport {
+    run_check_with(model, name, config, None)
+}
+
+/// Runs one check, with the pdf integrals of `pdf_normalization` and `sampling` when they are
+/// already computed (for this model and configuration).
+fn run_check_with(
+    model: &dyn Brdf,
+    name: CheckName,
+    config: &CheckConfig,
+    integrals: Option<&PdfIntegrals>,
+) -> CheckReport {
+    let integrals = || match integrals {
+        Some(i) => std::borrow::Cow::Borrowed(i),
+        None => std::borrow::Cow::Owned(PdfIntegrals::compute(model, config)),
+    };
     match name {
         CheckName::Positivity => positivity::check(model, config),
         CheckName::Reciprocity => reciprocity::check(model, config),
         CheckName::EnergyConservation => energy::check(model, config),
-        CheckName::PdfNormalization => pdf_normalization::check(model, config),
-        CheckName::Sampling => sampling::check(model, config),
+        CheckName::PdfNormalization => pdf_normalization::check_with(model, config, &integrals()),
+        CheckName::Sampling => sampling::check_with(model, config, &integrals()),
         CheckName::SampleWeight => sample_weight::check(model, config),
         CheckName::PdfSupport => pdf_support::check(model, config),
         CheckName::NdfNormalization => ndf_normalization::check(model, config),
@@ -158,7 +180,41 @@ pub(crate) fn not_microfacet(name: CheckName, model: &dyn Brdf) -> CheckReport {
 /// assert!(report.passed, "{report:#?}");
 /// ```
 pub fn verify_model(model: &dyn Brdf, checks: &[CheckName], config: &CheckConfig) -> VerifyReport {
-    let reports: Vec<CheckReport> = checks.iter().map(|&c| run_check(model, c, config)).collect();
+    verify_model_with(model, checks, config, &|_| {})
+}
+
+/// [`verify_model`], calling `done` with each check's report as it finishes (in any order; a
+/// progress bar's tick). The checks run concurrently (rayon), each as it would alone — the
+/// reports are those of [`run_check`], in the order of `checks` — except that the ∫ pdf of
+/// `pdf_normalization` and `sampling` ([`pdf_integral`]) is computed once for both, while the
+/// other checks run.
+pub fn verify_model_with(
+    model: &dyn Brdf,
+    checks: &[CheckName],
+    config: &CheckConfig,
+    done: &(dyn Fn(&CheckReport) + Sync),
+) -> VerifyReport {
+    let needs = |c: CheckName| matches!(c, CheckName::PdfNormalization | CheckName::Sampling);
+    let run =
+        |indices: Vec<usize>, integrals: Option<&PdfIntegrals>| -> Vec<(usize, CheckReport)> {
+            indices
+                .into_par_iter()
+                .map(|i| {
+                    let r = run_check_with(model, checks[i], config, integrals);
+                    done(&r);
+                    (i, r)
+                })
+                .collect()
+        };
+    let (with, without): (Vec<usize>, Vec<usize>) =
+        (0..checks.len()).partition(|&i| needs(checks[i]));
+    let (mut reports, integrals) = rayon::join(
+        || run(without, None),
+        || (!with.is_empty()).then(|| PdfIntegrals::compute(model, config)),
+    );
+    reports.extend(run(with, integrals.as_ref()));
+    reports.sort_by_key(|(i, _)| *i);
+    let reports: Vec<CheckReport> = reports.into_iter().map(|(_, r)| r).collect();
     VerifyReport { model: model.name(), passed: reports.iter().all(|r| r.passed), checks: reports }
 }
 

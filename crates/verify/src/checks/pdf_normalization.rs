@@ -1,19 +1,19 @@
 //! `pdf_normalization`: ∫_{S²} pdf(wi, wo) dωi = 1 − P(sample(wo, ·) returns None), and ≤ 1.
 //!
-//! The integral is computed by the engine over the whole sphere (a density below the horizon,
-//! where `sample` never goes, is a defect this check must see); P(None) is estimated by counting
-//! the failed draws of `failure_draws` random `u`. The two must agree within the binomial
-//! standard error: |z| ≤ z* with z* the two-sided normal quantile at the Šidák-corrected level.
+//! The integral is computed by the engine over the whole sphere ([`super::pdf_integral`]: a
+//! density below the horizon, where `sample` never goes, is a defect this check must see);
+//! P(None) is estimated by counting the failed draws of `failure_draws` random `u`. The two
+//! must agree within the binomial standard error: |z| ≤ z* with z* the two-sided normal
+//! quantile at the Šidák-corrected level.
 
 use brdf::Brdf;
-use glam::DVec3;
 use rayon::prelude::*;
 use serde::Serialize;
 use statrs::distribution::{ContinuousCDF, Normal};
 
 use super::CheckConfig;
+use super::pdf_integral::{PdfIntegrals, pdf_integral};
 use super::{CheckName, CheckReport, Figures};
-use crate::integrate::{Domain, integrate_on_grid_or, integrate_robust};
 use crate::report::{Direction, NonFiniteValue};
 
 /// One outgoing direction of `pdf_normalization`.
@@ -52,6 +52,12 @@ pub struct PdfNormalizationFigures {
 
 /// Runs the check.
 pub fn check(model: &dyn Brdf, config: &CheckConfig) -> CheckReport {
+    check_with(model, config, &PdfIntegrals::compute(model, config))
+}
+
+/// Runs the check on integrals already computed (by [`PdfIntegrals::compute`] for the same
+/// model and configuration).
+pub fn check_with(model: &dyn Brdf, config: &CheckConfig, integrals: &PdfIntegrals) -> CheckReport {
     let wos = config.outgoing_directions(model);
     let alpha1 = crate::shared::sidak(config.significance, wos.len());
     let critical = Normal::standard().inverse_cdf(1.0 - 0.5 * alpha1);
@@ -59,11 +65,9 @@ pub fn check(model: &dyn Brdf, config: &CheckConfig) -> CheckReport {
     let mut points = Vec::new();
     let mut non_finite = None;
     for (i, &wo) in wos.iter().enumerate() {
-        let g = |wi: DVec3| model.pdf(wi, wo);
-        let (grid, cfg) = (model.pdf_grid(wo), &config.integration);
-        let r = match integrate_on_grid_or(&g, Domain::Sphere, grid.as_ref(), cfg, || {
-            integrate_robust(&g, Domain::Sphere, model.lobe(wo), cfg)
-        }) {
+        let integral =
+            integrals.get(wo).unwrap_or_else(|| pdf_integral(model, wo, &config.integration));
+        let r = match integral {
             Ok(r) => r,
             Err(e) => {
                 non_finite = Some(NonFiniteValue::new("pdf", e.direction, wo, e.value));

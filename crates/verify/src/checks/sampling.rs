@@ -1,13 +1,15 @@
 //! `sampling`: the chi-square test of [`crate::chi2`] at each outgoing direction of the
-//! configuration, the significance shared among them by the Šidák correction.
+//! configuration, the significance shared among them by the Šidák correction; the failure bin
+//! of each from ∫ pdf over the sphere as `pdf_normalization` computes it ([`super::pdf_integral`]).
 
 use brdf::Brdf;
 use brdf::sampler::BrdfAt;
 use serde::Serialize;
 
 use super::CheckConfig;
+use super::pdf_integral::{PdfIntegrals, pdf_integral};
 use super::{CheckName, CheckReport, Figures};
-use crate::chi2::{Chi2Config, Chi2Outcome, chi2_test};
+use crate::chi2::{Chi2Config, Chi2Error, Chi2Outcome, Chi2Test};
 use crate::report::Direction;
 
 /// One chi-square test at one outgoing direction.
@@ -137,6 +139,12 @@ pub fn combine(
 
 /// Runs the check.
 pub fn check(model: &dyn Brdf, config: &CheckConfig) -> CheckReport {
+    check_with(model, config, &PdfIntegrals::compute(model, config))
+}
+
+/// Runs the check with the failure bins of its tests taken from integrals already computed (by
+/// [`PdfIntegrals::compute`] for the same model and configuration).
+pub fn check_with(model: &dyn Brdf, config: &CheckConfig, integrals: &PdfIntegrals) -> CheckReport {
     let c = chi2_config(model, config);
     let run: Result<Vec<DirectionTest>, _> = config
         .outgoing_directions(model)
@@ -144,7 +152,11 @@ pub fn check(model: &dyn Brdf, config: &CheckConfig) -> CheckReport {
         .enumerate()
         .map(|(i, wo)| {
             let c = Chi2Config { seed: c.seed.wrapping_add(i as u64), ..c };
-            chi2_test(&BrdfAt::new(model, wo), &c).map(|test| DirectionTest { wo: wo.into(), test })
+            let at = BrdfAt::new(model, wo);
+            let total =
+                integrals.get(wo).unwrap_or_else(|| pdf_integral(model, wo, &config.integration));
+            let test = Chi2Test::new(&at, &c)?.with_pdf_integral(total).run();
+            Ok::<_, Chi2Error>(DirectionTest { wo: wo.into(), test })
         })
         .collect();
     let tests = match run {

@@ -17,7 +17,7 @@
 //!   6-point Gauss rule — accurate to rounding for these piecewise-smooth densities, where
 //!   bisection would chase the jumps between pieces until its budget ran out.
 //! - **∫ pdf over the sphere** comes from the integration engine (on the sampler's grid when
-//!   it has one). When its error is not below a tenth of the failure bin's √E (pdfs with jumps
+//!   it has one), or from the caller when it has it already ([`expected_counts_given`]). When its error is not below a tenth of the failure bin's √E (pdfs with jumps
 //!   across its panels and no grid), the test is made *conditional* on the number of
 //!   successful draws: the statistic phase scales the cells to it and leaves out the failure
 //!   bin (`pdf_normalization` checks the failure probability).
@@ -36,8 +36,8 @@ use serde::Serialize;
 use super::chart::arc_pieces;
 use super::{Chart, ChartKind};
 use crate::integrate::{
-    Domain, IntegrationConfig, NonFinite, Rule, integrate_line_until, integrate_on_grid_or,
-    integrate_robust, six_point,
+    Domain, Integral, IntegrationConfig, NonFinite, Rule, integrate_line_until,
+    integrate_on_grid_or, integrate_robust, six_point,
 };
 
 /// The counts the claimed pdf predicts.
@@ -78,6 +78,18 @@ pub fn expected_counts(
     samples: u64,
     observed: Option<&[u64]>,
 ) -> ExpectedCounts {
+    expected_counts_given(sampler, chart, samples, observed, None)
+}
+
+/// [`expected_counts`] with ∫ pdf over the sphere given (`Some`: already computed by the
+/// engine, as `verify`'s `pdf_normalization` does) instead of integrated here.
+pub fn expected_counts_given(
+    sampler: &dyn DirectionSampler,
+    chart: &Chart,
+    samples: u64,
+    observed: Option<&[u64]>,
+    pdf_integral: Option<Result<Integral, NonFinite>>,
+) -> ExpectedCounts {
     let n = samples as f64;
     let grid = sampler.grid();
     let first_bad: std::sync::Mutex<Option<NonFinite>> = std::sync::Mutex::new(None);
@@ -103,10 +115,12 @@ pub fn expected_counts(
         .map(|i| cell(i, skip_empty && observed.is_some_and(|o| o[i] == 0)))
         .collect();
 
-    let engine = IntegrationConfig::default().with_rel_tol(1e-10);
-    let pdf = |w: DVec3| sampler.pdf(w);
-    let total = integrate_on_grid_or(&pdf, Domain::Sphere, grid.as_ref(), &engine, || {
-        integrate_robust(&pdf, Domain::Sphere, sampler.lobe(), &engine)
+    let total = pdf_integral.unwrap_or_else(|| {
+        let engine = IntegrationConfig::default().with_rel_tol(1e-10);
+        let pdf = |w: DVec3| sampler.pdf(w);
+        integrate_on_grid_or(&pdf, Domain::Sphere, grid.as_ref(), &engine, || {
+            integrate_robust(&pdf, Domain::Sphere, sampler.lobe(), &engine)
+        })
     });
     let (pdf_integral, pdf_error) = match total {
         Ok(r) => (r.value, r.error_estimate),

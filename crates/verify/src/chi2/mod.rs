@@ -47,7 +47,7 @@ mod power;
 mod statistic;
 
 pub use chart::{Chart, ChartKind};
-pub use expected::{ExpectedCounts, expected_counts};
+pub use expected::{ExpectedCounts, expected_counts, expected_counts_given};
 pub use histogram::{CHUNK, Histogram, chunk_rng, histogram};
 pub use power::{POWER, Power, noncentral_chi2_sf, noncentrality_for_power, width_flux};
 
@@ -57,7 +57,7 @@ use brdf::sampler::DirectionSampler;
 use glam::DVec3;
 use serde::Serialize;
 
-use crate::integrate::{Domain, Trap, discover_peak};
+use crate::integrate::{Domain, Integral, NonFinite, Trap, discover_peak};
 
 /// Parameters of one chi-square test.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -164,6 +164,8 @@ pub struct Chi2Test<'a> {
     chart: Chart,
     /// The axis about which the lobe-width power is stated.
     width_axis: Option<DVec3>,
+    /// ∫ pdf over the sphere when the caller computed it (see [`Chi2Test::with_pdf_integral`]).
+    pdf_integral: Option<Result<Integral, NonFinite>>,
 }
 
 impl<'a> Chi2Test<'a> {
@@ -205,7 +207,7 @@ impl<'a> Chi2Test<'a> {
                 (Chart::equal_count(&pdf, axis, width, rows, cols), lobe.map(|h| h.axis))
             }
         };
-        Ok(Chi2Test { sampler, config: *config, chart, width_axis: axis })
+        Ok(Chi2Test { sampler, config: *config, chart, width_axis: axis, pdf_integral: None })
     }
 
     /// The test of `sampler` on a chart of the caller's (`config.rows`, `cols` and `chart` are
@@ -217,7 +219,14 @@ impl<'a> Chi2Test<'a> {
     ) -> Result<Self, Chi2Error> {
         validate(config)?;
         let width_axis = sampler.lobe().map(|h| h.axis);
-        Ok(Chi2Test { sampler, config: *config, chart, width_axis })
+        Ok(Chi2Test { sampler, config: *config, chart, width_axis, pdf_integral: None })
+    }
+
+    /// The test with ∫ pdf over the sphere already computed by the engine (the same integral
+    /// [`expected_counts`] would compute: `verify` computes it once for `pdf_normalization` and
+    /// `sampling`); ignored on the grid chart, whose cells sum to it.
+    pub fn with_pdf_integral(self, integral: Result<Integral, NonFinite>) -> Self {
+        Chi2Test { pdf_integral: Some(integral), ..self }
     }
 
     /// The chart of the cells.
@@ -238,11 +247,12 @@ impl<'a> Chi2Test<'a> {
     /// Phase 2: the expected counts (see [`expected_counts`]). With the histogram's cell
     /// counts, cells where the pdf looks 0 and no draw landed are not integrated.
     pub fn expected_counts(&self, observed: Option<&Histogram>) -> ExpectedCounts {
-        expected_counts(
+        expected_counts_given(
             self.sampler,
             &self.chart,
             self.config.samples,
             observed.map(|h| h.cells.as_slice()),
+            self.pdf_integral,
         )
     }
 
