@@ -42,7 +42,7 @@ const STRETCHED_WIDTH: f64 = 0.5;
 /// v = (αx wo_x, αy wo_y, wo_z): integrated in the frame of v, its edge is the engine's
 /// horizon (inner panels end on it exactly) and hz = 0 the lobe's own hemisphere boundary
 /// around the normal (an outer break), so both kinks are panel edges.
-fn integrate_normals<G: Fn(DVec3) -> f64 + Sync>(
+pub(crate) fn integrate_normals<G: Fn(DVec3) -> f64 + Sync>(
     m: &dyn MicrofacetDistribution,
     facing: Option<DVec3>,
     g: G,

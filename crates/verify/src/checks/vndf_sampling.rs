@@ -16,7 +16,7 @@
 //! [`StretchedVisibleNormals`] (its draws are the directions T(h), its pdf p_T), on the chart
 //! its broad hint chooses (equal-area) unless the configuration names one.
 
-use brdf::microfacet::VisibleNormals;
+use brdf::microfacet::{MicrofacetDistribution, VisibleNormals};
 use brdf::sampler::DirectionSampler;
 use brdf::{Brdf, LobeHint};
 use glam::{DVec2, DVec3};
@@ -25,7 +25,9 @@ use serde::Serialize;
 use super::CheckConfig;
 use super::sampling::{DirectionTest, combine};
 use super::{CheckName, CheckReport, Figures};
-use crate::chi2::{Chi2Config, chi2_test};
+use crate::chi2::{Chi2Config, Chi2Error, Chi2Test};
+use crate::furnace::integrate_normals;
+use crate::integrate::{Integral, IntegrationConfig, NonFinite};
 
 /// The visible normals of `wo` ([`VisibleNormals`]) seen through the chart
 /// `T(h) = normalize(hx/αx, hy/αy, hz)`, as a [`DirectionSampler`]: `sample` draws `T(h)` for
@@ -67,6 +69,21 @@ impl DirectionSampler for StretchedVisibleNormals<'_> {
     fn lobe(&self) -> Option<LobeHint> {
         Some(LobeHint { axis: DVec3::Z, width: std::f64::consts::FRAC_PI_4 })
     }
+}
+
+/// ∫ D_wo(h) dωh of the claimed visible-normal density (the model's
+/// [`MicrofacetDistribution::visible_normal_pdf`]), which is also ∫ p_T dω of
+/// [`StretchedVisibleNormals`] (a change of variables): the failure bin of the test. Integrated
+/// as the masking identity is ([`crate::furnace`]: stretched coordinates, in the frame where
+/// the edge wo·h = 0 is the engine's horizon), so to 1e-11 in a few milliseconds; the engine
+/// over the chart's sphere, with that kink across its panels, spends its whole budget
+/// (0.23–0.33 s per direction for GGX α = 0.3) and stops near 1e-9.
+pub fn visible_normal_total(
+    m: &dyn MicrofacetDistribution,
+    wo: DVec3,
+    config: &IntegrationConfig,
+) -> Result<Integral, NonFinite> {
+    integrate_normals(m, Some(wo), |h| m.visible_normal_pdf(wo, h), config)
 }
 
 /// The figures of `vndf_sampling`.
@@ -124,7 +141,9 @@ pub fn check(model: &dyn Brdf, config: &CheckConfig) -> CheckReport {
         .map(|(i, &wo)| {
             let sampler = StretchedVisibleNormals(VisibleNormals { microfacets: m, wo });
             let c = Chi2Config { seed: c.seed.wrapping_add(i as u64), ..c };
-            chi2_test(&sampler, &c).map(|test| DirectionTest { wo: wo.into(), test })
+            let total = visible_normal_total(m, wo, &config.microfacet_integration());
+            let test = Chi2Test::new(&sampler, &c)?.with_pdf_integral(total).run();
+            Ok::<_, Chi2Error>(DirectionTest { wo: wo.into(), test })
         })
         .collect();
     let tests = match run {
@@ -149,5 +168,81 @@ pub fn check(model: &dyn Brdf, config: &CheckConfig) -> CheckReport {
         passed: v.passed,
         summary: v.summary,
         figures: figures(tests, v.min_p_value, v.threshold, v.power_total_variation),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use brdf::BrdfError;
+    use brdf::microfacet::{Alpha, Distribution, Masking};
+    use brdf::models::{Fresnel, Microfacet, MicrofacetSampling};
+
+    fn microfacet(distribution: Distribution, alpha: Alpha) -> Microfacet {
+        Microfacet::new(
+            distribution,
+            alpha,
+            Masking::HeightCorrelated,
+            Fresnel::One,
+            MicrofacetSampling::Vndf,
+        )
+        .unwrap()
+    }
+
+    /// A correct distribution whose claimed visible-normal density is `scale` times D_wo.
+    struct ScaledVndf(Microfacet, f64);
+
+    impl MicrofacetDistribution for ScaledVndf {
+        fn describe(&self) -> String {
+            format!("{} with D_wo × {}", self.0.describe(), self.1)
+        }
+        fn alpha(&self) -> (f64, f64) {
+            MicrofacetDistribution::alpha(&self.0)
+        }
+        fn d(&self, h: DVec3) -> f64 {
+            self.0.d(h)
+        }
+        fn lambda(&self, w: DVec3) -> f64 {
+            self.0.lambda(w)
+        }
+        fn g2(&self, wi: DVec3, wo: DVec3, h: DVec3) -> f64 {
+            self.0.g2(wi, wo, h)
+        }
+        fn visible_normal_pdf(&self, wo: DVec3, h: DVec3) -> f64 {
+            self.1 * self.0.visible_normal_pdf(wo, h)
+        }
+        fn sample_visible_normal(&self, wo: DVec3, u: DVec2) -> Option<DVec3> {
+            self.0.sample_visible_normal(wo, u)
+        }
+        fn with_alpha(&self, _: f64, _: f64) -> Result<Box<dyn MicrofacetDistribution>, BrdfError> {
+            Err(BrdfError::Distribution("not needed".into()))
+        }
+    }
+
+    /// The failure bin's ∫ D_wo against its closed form: 1 for Smith masking, by the
+    /// projected-area identity (Heitz 2014, eq. 22), for GGX and Beckmann up to θo = 89°,
+    /// isotropic and anisotropic down to α = 0.02, within its error estimate (near rounding);
+    /// and the integral of the density the model claims, not of the textbook one: a claimed
+    /// D_wo 2 % low integrates to 0.98.
+    #[test]
+    fn the_visible_normal_total_is_the_claimed_densitys_integral() {
+        let config = CheckConfig::default().microfacet_integration();
+        let alphas = [Alpha::Isotropic(0.3), Alpha::Isotropic(0.02), Alpha::Anisotropic(0.1, 0.5)];
+        for distribution in [Distribution::Ggx, Distribution::Beckmann] {
+            for alpha in alphas {
+                let m = microfacet(distribution, alpha);
+                for (t, p) in [(0.0, 0.0), (30.0, 0.0), (60.0, 1.1), (89.0, 0.3)] {
+                    let wo = brdf::geometry::spherical_direction(f64::to_radians(t), p);
+                    let total = visible_normal_total(&m, wo, &config).unwrap();
+                    let context = format!("{distribution:?} {alpha:?} θo {t}: {total:?}");
+                    assert!((total.value - 1.0).abs() <= total.error_estimate, "{context}");
+                    assert!(total.error_estimate <= 1e-12, "{context}");
+                }
+            }
+        }
+        let low = ScaledVndf(microfacet(Distribution::Ggx, Alpha::Isotropic(0.3)), 0.98);
+        let wo = brdf::geometry::spherical_direction(1.0, 0.0);
+        let total = visible_normal_total(&low, wo, &config).unwrap();
+        assert!((total.value - 0.98).abs() <= total.error_estimate, "{total:?}");
     }
 }
