@@ -8,6 +8,7 @@ use glam::{DVec2, DVec3};
 use super::half_vector::{DiffuseMixture, Part, half_vector, incident_pdf, reflect_through};
 use crate::error::{BrdfError, check_colour, check_non_negative, check_unit_colour};
 use crate::geometry::reflect_about_normal;
+use crate::simd::trig::sin_cos_turns;
 use crate::{Brdf, BrdfSample, LobeHint, Rgb};
 
 /// The Ashikhmin–Shirley BRDF (Ashikhmin & Shirley, "An Anisotropic Phong BRDF Model", JGT
@@ -109,7 +110,7 @@ impl AshikhminShirley {
         let t = v - f64::from(q);
         let t = if q % 2 == 1 { 1.0 - t } else { t };
         // tan φ' = aspect · tan(πt/2), φ' ∈ [0, π/2].
-        let (s, c) = (FRAC_PI_2 * t).sin_cos();
+        let (s, c) = sin_cos_turns(0.25 * t);
         let (x, y) = (c, self.aspect * s);
         let norm = (x * x + y * y).sqrt();
         let (cos_p, sin_p) = (x / norm, y / norm);

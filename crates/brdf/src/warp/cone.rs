@@ -11,6 +11,7 @@ use std::f64::consts::TAU;
 use glam::{DVec2, DVec3};
 
 use crate::geometry::azimuth;
+use crate::simd::trig::sin_cos_turns;
 
 /// A direction uniformly distributed in the cone around +z whose half-angle α_max has
 /// `1 − cos α_max = one_minus_cos_max` (in (0, 2]; 2 is the whole sphere).
@@ -30,7 +31,7 @@ pub fn sample_uniform_cone(one_minus_cos_max: f64, u: DVec2) -> DVec3 {
     let omc = u.x * one_minus_cos_max;
     let cos_a = 1.0 - omc;
     let sin_a = (omc * (2.0 - omc)).max(0.0).sqrt();
-    let (sp, cp) = (TAU * u.y).sin_cos();
+    let (sp, cp) = sin_cos_turns(u.y);
     DVec3::new(sin_a * cp, sin_a * sp, cos_a)
 }
 
