@@ -5,7 +5,7 @@ use std::f64::consts::{FRAC_PI_2, PI};
 
 use glam::{DVec2, DVec3};
 
-use super::half_vector::{DiffuseMixture, Part, half_vector, incident_pdf, reflect_through};
+use super::half_vector::{DiffuseMixture, half_vector, incident_pdf};
 use crate::error::{BrdfError, check_colour, check_non_negative, check_unit_colour};
 use crate::geometry::reflect_about_normal;
 use crate::simd::trig::sin_cos_turns;
@@ -171,13 +171,7 @@ impl Brdf for AshikhminShirley {
         if wo.z <= 0.0 {
             return None;
         }
-        let wi = match self.mixture.draw(u) {
-            Part::Diffuse(wi) => wi,
-            Part::Lobe(u) => reflect_through(wo, self.sample_half_vector(u))?,
-        };
-        if wi.z <= 0.0 {
-            return None;
-        }
+        let wi = self.mixture.draw_incident(wo, u, |u| self.sample_half_vector(u))?;
         let (f, lobe_pdf) = self.eval_and_lobe_pdf(wi, wo);
         BrdfSample::from_eval(wi, self.mixture.pdf(wi, lobe_pdf), f * wi.z)
     }

@@ -51,7 +51,7 @@ pub(crate) struct DiffuseMixture {
 }
 
 /// What [`DiffuseMixture::draw`] chose, with the uniform numbers left for the chosen part.
-pub(crate) enum Part {
+enum Part {
     /// The cosine-weighted diffuse part, already drawn.
     Diffuse(DVec3),
     /// The lobe, to be drawn from these numbers.
@@ -74,7 +74,7 @@ impl DiffuseMixture {
     }
 
     /// Chooses a part from `u.x` and reuses what is left of it ([`sample_discrete`]).
-    pub(crate) fn draw(&self, u: DVec2) -> Part {
+    fn draw(&self, u: DVec2) -> Part {
         let weights = [self.p_diffuse, 1.0 - self.p_diffuse];
         match sample_discrete(&weights, u.x) {
             Some(d) if d.index == 0 => {
@@ -83,6 +83,23 @@ impl DiffuseMixture {
             Some(d) => Part::Lobe(DVec2::new(d.remapped, u.y)),
             None => Part::Lobe(u),
         }
+    }
+
+    /// An incident direction for `wo` (`wo_z > 0`) from the mixture: the diffuse part's, or
+    /// the reflection of `wo` through the half vector `half_vector` draws from the numbers
+    /// left; `None` when it falls below the horizon (the draw fails, as the pdf, which counts
+    /// only wi above it, says).
+    pub(crate) fn draw_incident(
+        &self,
+        wo: DVec3,
+        u: DVec2,
+        half_vector: impl FnOnce(DVec2) -> DVec3,
+    ) -> Option<DVec3> {
+        let wi = match self.draw(u) {
+            Part::Diffuse(wi) => wi,
+            Part::Lobe(u) => reflect_through(wo, half_vector(u))?,
+        };
+        (wi.z > 0.0).then_some(wi)
     }
 
     /// The density of the mixture at `wi`, given the lobe's density there.

@@ -7,7 +7,7 @@ use glam::{DVec2, DVec3};
 use serde::{Deserialize, Serialize};
 
 use super::Alpha;
-use super::half_vector::{DiffuseMixture, Part, incident_pdf, reflect_through};
+use super::half_vector::{DiffuseMixture, incident_pdf};
 use crate::error::{BrdfError, check_colour};
 use crate::geometry::reflect_about_normal;
 use crate::simd::trig::sin_cos_turns;
@@ -197,13 +197,7 @@ impl Brdf for Ward {
         if wo.z <= 0.0 {
             return None;
         }
-        let wi = match self.mixture.draw(u) {
-            Part::Diffuse(wi) => wi,
-            Part::Lobe(u) => reflect_through(wo, self.sample_half_vector(u))?,
-        };
-        if wi.z <= 0.0 {
-            return None;
-        }
+        let wi = self.mixture.draw_incident(wo, u, |u| self.sample_half_vector(u))?;
         let (lobe, lobe_pdf) = self.lobe_and_pdf(wi, wo);
         let f = self.diffuse * FRAC_1_PI + self.specular_scale * lobe;
         BrdfSample::from_eval(wi, self.mixture.pdf(wi, lobe_pdf), f * wi.z)
