@@ -314,7 +314,14 @@ impl Chart {
             let (r, k) = uniform_coordinates(w.x, w.y, w.z, rows as f64, cols as f64);
             return uniform_flat(r, k, rows, cols);
         }
-        let (t, phi) = self.frame.coordinates(w);
+        let (t, phi) = frame_coordinates(self.frame.basis(), w.x, w.y, w.z);
+        self.cell_at(t, phi)
+    }
+
+    /// The cell holding the frame coordinates (cos α, φ) (ring and sector by binary search).
+    #[inline]
+    fn cell_at(&self, t: f64, phi: f64) -> usize {
+        let (rows, cols) = (self.rows(), self.cols());
         let r = self.rings[1..rows].partition_point(|&e| e >= t);
         let edges = self.sector_edges(r);
         let phi = self.in_range(phi);
@@ -323,8 +330,8 @@ impl Chart {
     }
 
     /// The cells of four finite unit directions given as lanes of their components: bit for
-    /// bit [`Chart::cell_of`] of each, the equal-area chart's arithmetic four lanes at a time,
-    /// the other charts' searches one lane at a time.
+    /// bit [`Chart::cell_of`] of each, the coordinates four lanes at a time (and the
+    /// equal-area chart's cells), the other charts' searches one lane at a time.
     #[inline]
     pub fn cells_of_lanes(&self, x: f64x4, y: f64x4, z: f64x4) -> [usize; 4] {
         let (rows, cols) = (self.rows(), self.cols());
@@ -333,8 +340,9 @@ impl Chart {
             let (r, k) = (r.to_array(), k.to_array());
             return std::array::from_fn(|l| uniform_flat(r[l], k[l], rows, cols));
         }
-        let (x, y, z) = (x.to_array(), y.to_array(), z.to_array());
-        std::array::from_fn(|l| self.cell_of(DVec3::new(x[l], y[l], z[l])))
+        let (t, phi) = frame_coordinates(self.frame.basis(), x, y, z);
+        let (t, phi) = (t.to_array(), phi.to_array());
+        std::array::from_fn(|l| self.cell_at(t[l], phi[l]))
     }
 
     /// φ moved into `[phi0, phi0 + 2π)`.
@@ -375,6 +383,19 @@ fn uniform_coordinates<R: Real>(x: R, y: R, z: R, rows: f64, cols: f64) -> (R, R
     let phi = R::select(phi.lt(zero), phi + R::splat(TAU), phi);
     let phi = R::select(phi.ge(R::splat(TAU)), zero, phi);
     (row, phi * R::splat(cols / TAU))
+}
+
+/// (cos α, φ) of a unit direction in a chart's frame `(s, t, a)` ([`LobeFrame::basis`]): the
+/// dot products, cos α clamped to [−1, 1], and φ = atan2(w·t, w·s) ∈ (−π, π] by
+/// `brdf::simd::atan::atan2` (≤ 2 ulp of `std`), the same for one direction and four.
+#[inline(always)]
+fn frame_coordinates<R: Real>(basis: (DVec3, DVec3, DVec3), x: R, y: R, z: R) -> (R, R) {
+    let (s, t, a) = basis;
+    let dot = |v: DVec3| x * R::splat(v.x) + y * R::splat(v.y) + z * R::splat(v.z);
+    let one = R::splat(1.0);
+    let c = dot(a);
+    let c = R::select(c.gt(one), one, R::select(c.lt(-one), -one, c));
+    (c, atan2(dot(t), dot(s)))
 }
 
 /// The row-major cell of the coordinates of [`uniform_coordinates`], truncated and kept inside
@@ -568,7 +589,7 @@ mod tests {
             let w = crate::directions::fibonacci(i, 500, false);
             let cell = c.cell_of(w);
             let (r, k) = (cell / c.cols(), cell % c.cols());
-            let (t, phi) = c.frame.coordinates(w);
+            let (t, phi) = frame_coordinates(c.frame.basis(), w.x, w.y, w.z);
             let (hi, lo) = c.ring(r);
             let (p0, p1) = c.sector(r, k);
             assert!(t <= hi && t >= lo && (p0..p1).contains(&c.in_range(phi)), "{w}");
