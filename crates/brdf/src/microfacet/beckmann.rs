@@ -17,21 +17,29 @@
 //!
 //!   C(x̃) = [cos θ (1 + erf x̃) + sin θ exp(−x̃²)/√π] / [cos θ (1 + erf(cot θ)) + sin θ exp(−cot²θ)/√π].
 //!
-//!   The paper inverts C by a few Newton steps from a fitted first guess. Here C(x̃) = u₀ (and
-//!   ỹ's CDF, the case θ = 0 of the same function) is solved by Halley's method inside a
-//!   bisection bracket on [−8, min(cot θ, 8)], from Winitzki's approximation of erf⁻¹ ("A
-//!   handy approximation for the error function and its inverse", 2008; relative error
-//!   ≈ 2e-3), until a Halley step is below 10⁻⁶ (relative; cubic convergence leaves an error of
-//!   order 10⁻¹⁸): the draw is then exact to the accuracy
-//!   of erfc (libm, correct to about an ulp), i.e. the samples' density is D_wo(h) up to
-//!   rounding. The slope range [−8, 8] drops a probability of ≈ 1e-29 (erfc(8)).
+//!   The paper inverts C by a few Newton steps from a fitted first guess. Here ỹ, the case
+//!   θ = 0, is the Gaussian quantile ỹ = Φ⁻¹(u₁)/√2 in closed form (Wichura's AS 241, ≤ 5 ulp:
+//!   [`quantile`]), and C(x̃) = u₀ is solved by Householder's method of order 3 (quartic
+//!   convergence, from the same e^{−x̃²} as C itself) inside a bisection bracket on
+//!   [−8, min(cot θ, 8)], from the first guess of Heitz & d'Eon's appendix (e^{−x̃²} ≈
+//!   1 − erf²x̃ turns C into a quadratic in erf x̃, solved, then mapped through AS 241) or, for
+//!   u₀ near 1 below the cut-off x̃ = cot θ, from C's expansion there (a double root:
+//!   1 − C ∝ (cot θ − x̃)²). A step of δ leaves an error of order δ⁴, so the iteration
+//!   stops after a step below 3·10⁻⁵ (relative), leaving ≈ 10⁻¹⁸: the draw is exact to the
+//!   accuracy of erfc (libm, correct to about an ulp), i.e. the samples' density is D_wo(h) up
+//!   to rounding; `slope_inversion_is_exact_to_rounding` checks C(x̃) = u₀ to 1e-15 over a
+//!   dense grid of (θ, u₀). The slope range [−8, 8] drops a probability of ≈ 1e-29 (erfc(8)).
 
-use std::f64::consts::{FRAC_1_PI, TAU};
+use std::f64::consts::{FRAC_1_PI, FRAC_1_SQRT_2, TAU};
 
 use glam::{DVec2, DVec3};
 use libm::erfc;
 
 use crate::geometry::azimuth;
+
+mod quantile;
+
+use quantile::normal_quantile;
 
 /// 1/√π.
 const FRAC_1_SQRT_PI: f64 = 0.564_189_583_547_756_3;
@@ -123,7 +131,7 @@ impl Beckmann {
     pub fn sample_visible_normal(&self, wo: DVec3, u: DVec2) -> DVec3 {
         let (cos_t, sin_t, cos_p, sin_p) = self.stretched_angles(wo);
         let sx = visible_slope_x(cos_t, sin_t, u.x);
-        let sy = visible_slope_x(1.0, 0.0, u.y);
+        let sy = gaussian_slope(u.y);
         let x = (cos_p * sx - sin_p * sy) * self.ax;
         let y = (sin_p * sx + cos_p * sy) * self.ay;
         DVec3::new(-x, -y, 1.0).normalize()
@@ -168,26 +176,67 @@ fn visible_slope_cdf(cos_t: f64, sin_t: f64, x: f64) -> f64 {
     slope_cdf_numerator(cos_t, sin_t, x) / slope_cdf_numerator(cos_t, sin_t, hi)
 }
 
-/// Winitzki's approximation of erf⁻¹(z) (relative error ≈ 2e-3), a first guess.
-fn approximate_erf_inv(z: f64) -> f64 {
-    const A: f64 = 0.147;
-    let l = (1.0 - z * z).max(f64::MIN_POSITIVE).ln();
-    let b = 2.0 / (std::f64::consts::PI * A) + 0.5 * l;
-    let r = ((b * b - l / A).sqrt() - b).max(0.0).sqrt();
-    r.copysign(z)
+/// The slope ỹ of density exp(−ỹ²)/√π with CDF u: Φ⁻¹(u)/√2, within [−8, 8] (the CDF C at
+/// θ = 0, whose truncation at ±8 moves it by erfc(8) ≈ 1e-29).
+#[inline]
+fn gaussian_slope(u: f64) -> f64 {
+    (normal_quantile(u) * FRAC_1_SQRT_2).clamp(-SLOPE_LIMIT, SLOPE_LIMIT)
 }
 
-/// C⁻¹(u): Halley's iteration, safeguarded by bisection, in the bracket [−8, min(cot θ, 8)],
-/// from the quantile of the Gaussian truncated at the bracket's end (Winitzki's erf⁻¹): exact at
-/// normal incidence up to that approximation, and within a few tenths elsewhere. Halley's
-/// step converges cubically, so the iteration stops after a Halley step below 10⁻⁶
-/// (relative): the error it leaves is of order 10⁻¹⁸ (a bisection step never ends it).
+/// The first guess of [`visible_slope_x`] (sin θ > 0, `hi` the upper end of the slopes) and
+/// the target `u · N(hi)` of C's numerator N.
+#[inline]
+fn slope_guess(cos_t: f64, sin_t: f64, hi: f64, u: f64) -> (f64, f64) {
+    let k = sin_t * FRAC_1_SQRT_PI;
+    // At the cap of 8 the numerator is 2 cos θ to rounding (erfc(−8) = 2 − 1e-29, and
+    // k e^{−64} < 1e-28 against 2 cos θ ≥ 1.98).
+    let cut = hi < SLOPE_LIMIT;
+    let (top, edge) = if cut { (erfc(-hi), k * (-hi * hi).exp()) } else { (2.0, 0.0) };
+    let norm = cos_t * top + edge;
+    let target = u * norm;
+    let b = 2.0 * cos_t + 4.0 * k;
+    let p = 2.0 * target / (b + (b * b - 16.0 * k * target).max(0.0).sqrt());
+    let x = normal_quantile(p.min(0.5 * top)) * FRAC_1_SQRT_2;
+    if cut && edge > 0.0 {
+        let w = ((1.0 - u) * norm / edge).sqrt();
+        let w = w / (1.0 + 4.0 / 3.0 * hi * w).sqrt();
+        // The expansion where it holds (w small), or where the quadratic's guess sits at the
+        // cut-off (the edge term 4p(1 − p) underestimates e^{−x̃²} there, so p comes out too
+        // large) and the iteration would crawl along the flat end of C: hi − w, to the left of the root
+        // (the truncated expansion overestimates w), where C's slope is not small.
+        if w * (1.0 + hi) < 0.05 || (hi - x < 0.25 * w && hi - w > -SLOPE_LIMIT) {
+            return (hi - w, target);
+        }
+    }
+    (x, target)
+}
+
+/// C⁻¹(u): Householder's iteration of order 3, safeguarded by bisection, in the bracket
+/// [−8, min(cot θ, 8)].
+///
+/// The first guess (Heitz & d'Eon 2014, appendix): with b = erf x̃ and e^{−x̃²} ≈ 1 − b²,
+/// C's numerator cos θ (1 + b) + (sin θ/√π)(1 − b²) = target is a quadratic in b; in
+/// p = (1 + b)/2, `cos θ · 2p + k · 4p(1 − p) = target` (k = sin θ/√π) has the root
+/// p = 2 target / (2c + 4k + √((2c + 4k)² − 16 k target)) (no cancellation), and
+/// x̃ = Φ⁻¹(p)/√2. Near the cut-off x̃ = cot θ the density vanishes linearly, and
+/// `N(cot θ) − N(x̃) = k e^{−cot²θ} w² (1 + 4 cot θ w/3 + O(w²))`, w = cot θ − x̃, gives the
+/// guess there (see [`slope_guess`]). Householder's step of order 3 (Householder, "The
+/// Numerical Treatment of a Single Nonlinear Equation", 1970:
+/// x − f (6f′² − 3f f″) / (6f′³ − 6f f′ f″ + f² f‴)) converges
+/// quartically, and C's derivatives cost no transcendental function beyond the e^{−x̃²} of f
+/// itself, so the iteration stops after a step below 3·10⁻⁵ (relative): the error it leaves
+/// is of order 10⁻¹⁸ (a bisection step never ends it). Most draws take two evaluations of C.
 fn visible_slope_x(cos_t: f64, sin_t: f64, u: f64) -> f64 {
+    if sin_t == 0.0 {
+        return gaussian_slope(u);
+    }
     let (mut lo, mut hi) = (-SLOPE_LIMIT, slope_upper(cos_t, sin_t));
-    let top = erfc(-hi);
-    let target = u * (cos_t * top + sin_t * (-hi * hi).exp() * FRAC_1_SQRT_PI);
-    let mut x = approximate_erf_inv(u * top - 1.0);
-    if !(x > lo && x < hi) {
+    let (mut x, target) = slope_guess(cos_t, sin_t, hi, u);
+    if x <= lo {
+        // C(−8) ≈ 1e-29: u is below it.
+        return lo;
+    }
+    if x.is_nan() || x >= hi {
         x = 0.5 * (lo + hi);
     }
     for _ in 0..100 {
@@ -201,21 +250,26 @@ fn visible_slope_x(cos_t: f64, sin_t: f64, u: f64) -> f64 {
         } else {
             hi = x;
         }
+        // N′, N″, N‴ of the numerator N = cos θ erfc(−x) + sin θ e^{−x²}/√π, all e^{−x²} times
+        // a polynomial: N′ = 2e (cos θ − x sin θ), N″ = −2e (2x (cos θ − x sin θ) + sin θ),
+        // N‴ = 4e ((2x² − 1)(cos θ − x sin θ) + 2x sin θ), e = e^{−x²}/√π.
         let slope = cos_t - x * sin_t;
         let d1 = 2.0 * e * slope;
         let d2 = -2.0 * e * (2.0 * x * slope + sin_t);
-        let mut next = x - 2.0 * f * d1 / (2.0 * d1 * d1 - f * d2);
-        let halley = next >= lo && next <= hi;
-        if !halley {
+        let d3 = 4.0 * e * ((2.0 * x * x - 1.0) * slope + 2.0 * x * sin_t);
+        // Householder's step of order 3 (quartic convergence).
+        let mut next = x - f * (6.0 * d1 * d1 - 3.0 * f * d2)
+            / (6.0 * d1 * d1 * d1 - 6.0 * f * d1 * d2 + f * f * d3);
+        let householder = next >= lo && next <= hi;
+        if !householder {
             next = 0.5 * (lo + hi);
         }
         let step = (next - x).abs();
         x = next;
         let scale = x.abs().max(1.0);
-        // A Halley step of δ leaves an error of order δ³ (times f‴-sized constants of order
-        // one on the slopes' range), so one of 10⁻⁶ or less is the last: the next would be
-        // below 10⁻¹⁷.
-        if (halley && step <= 1e-6 * scale) || hi - lo <= 1e-15 * scale {
+        // A step of δ leaves an error of order δ⁴ (times a constant of order one on the slopes'
+        // range): one of 3·10⁻⁵ or less leaves ≈ 10⁻¹⁸ and is the last.
+        if (householder && step <= 3e-5 * scale) || hi - lo <= 1e-15 * scale {
             break;
         }
     }
@@ -224,6 +278,8 @@ fn visible_slope_x(cos_t: f64, sin_t: f64, u: f64) -> f64 {
 
 #[cfg(test)]
 mod tests {
+    use std::f64::consts::FRAC_PI_2;
+
     use super::*;
 
     /// Λ's closed form against its definition for α = 1 (Heitz 2014, eq. 72 in slope form):
@@ -248,16 +304,47 @@ mod tests {
         assert!((lambda_of_a(4.0) / 2.277_677_197_765_895e-10 - 1.0).abs() < 1e-13);
     }
 
+    /// The angles and uniforms of the inversion tests: θ from 0 to within 1e-7 of 90°, u on a
+    /// dense grid and down to 1e-300 and 1 − 2⁻⁵³ at both ends.
+    fn inversion_grid() -> (Vec<f64>, Vec<f64>) {
+        let mut thetas: Vec<f64> = (0..40).map(|i| i as f64 * (FRAC_PI_2 - 1e-4) / 39.0).collect();
+        thetas.extend([1e-4, 0.01, 0.124, 1.57, 1.5706, 1.570_796_2]);
+        let mut us: Vec<f64> = (0..4000).map(|i| (i as f64 + 0.5) / 4000.0).collect();
+        us.extend((1..=30).map(|k| 10f64.powi(-10 * k)));
+        us.extend((1..=16).map(|k| 1.0 - 10f64.powi(-k)));
+        us.push(1.0 - f64::EPSILON / 2.0);
+        (thetas, us)
+    }
+
+    /// C(C⁻¹(u)) = u to 1e-15 (absolute: the rounding of C's numerator near 1 is 2e-16) over
+    /// the grid, and the first guess alone misses by far more (so the bound can fail).
     #[test]
     fn slope_inversion_is_exact_to_rounding() {
-        for theta in [0.0f64, 0.3, 1.0, 1.4, 1.55, 1.5706] {
+        let (thetas, us) = inversion_grid();
+        let mut guess_error: f64 = 0.0;
+        for &theta in &thetas {
             let (s, c) = theta.sin_cos();
-            for i in 0..200 {
-                let u = (i as f64 + 0.5) / 200.0;
+            for &u in &us {
                 let x = visible_slope_x(c, s, u);
                 let cdf = visible_slope_cdf(c, s, x);
-                assert!((cdf - u).abs() < 1e-14, "θ = {theta}, u = {u}: x = {x}, C = {cdf}");
+                assert!((cdf - u).abs() < 1e-15, "θ = {theta}, u = {u}: x = {x}, C = {cdf}");
+                if s > 0.0 {
+                    let (g, _) = slope_guess(c, s, slope_upper(c, s), u);
+                    guess_error = guess_error.max((visible_slope_cdf(c, s, g) - u).abs());
+                }
             }
+        }
+        assert!(guess_error > 1e-4, "the first guess alone: {guess_error:e}");
+    }
+
+    /// ỹ = Φ⁻¹(u)/√2 has the CDF of the slopes at θ = 0, erfc(−ỹ)/2, to rounding.
+    #[test]
+    fn gaussian_slope_has_the_slope_cdf() {
+        let (_, us) = inversion_grid();
+        for u in us {
+            let y = gaussian_slope(u);
+            let cdf = visible_slope_cdf(1.0, 0.0, y);
+            assert!((cdf - u).abs() < 1e-15, "u = {u}: {cdf}");
         }
     }
 }
