@@ -4,7 +4,8 @@
 //!   eq. 25; anisotropic form: Heitz 2014, eq. 82), written for a unit `h` as
 //!   `exp(−(hx²/αx² + hy²/αy²)/hz²) / (π αx αy hz⁴)`. α is √2 × the rms slope.
 //! - Λ(w) = (erf(a) − 1)/2 + exp(−a²)/(2a√π), a = wz / √(αx² wx² + αy² wy²) (Heitz 2014,
-//!   eq. 83), computed as (exp(−a²)/(a√π) − erfc(a))/2.
+//!   eq. 83), computed from one exponential by Cody's rational approximations of erfc
+//!   ([`cody_erfc`]; for a > 4 in a form free of the cancellation of the textbook one).
 //! - NDF sampling (density D(h) cos θh): the slope distribution of α = 1 is exp(−r²)/π, radial
 //!   CDF 1 − exp(−r²), inverted as r² = −ln(1 − u₀), φ = 2π u₁; slopes stretched by (αx, αy)
 //!   (Walter 2007, eqs. 28–29, in slope form).
@@ -26,7 +27,8 @@
 //!   u₀ near 1 below the cut-off x̃ = cot θ, from C's expansion there (a double root:
 //!   1 − C ∝ (cot θ − x̃)²). A step of δ leaves an error of order δ⁴, so the iteration
 //!   stops after a step below 3·10⁻⁵ (relative), leaving ≈ 10⁻¹⁸: the draw is exact to the
-//!   accuracy of erfc (libm, correct to about an ulp), i.e. the samples' density is D_wo(h) up
+//!   accuracy of erfc (Cody's, from the iteration's own e^{−x̃²}: [`cody_erfc`]; the absolute
+//!   error of C stays at its rounding), i.e. the samples' density is D_wo(h) up
 //!   to rounding; `slope_inversion_is_exact_to_rounding` checks C(x̃) = u₀ to 1e-15 over a
 //!   dense grid of (θ, u₀). The slope range [−8, 8] drops a probability of ≈ 1e-29 (erfc(8)).
 
@@ -37,8 +39,11 @@ use libm::erfc;
 
 use crate::geometry::azimuth;
 
+mod cody_erfc;
 mod quantile;
 
+use cody_erfc::erfc_with_exp;
+use cody_erfc::lambda_of_a;
 use quantile::normal_quantile;
 
 /// 1/√π.
@@ -147,16 +152,6 @@ impl Beckmann {
     }
 }
 
-/// Λ as a function of a = cot θ for α = 1.
-#[inline]
-pub(crate) fn lambda_of_a(a: f64) -> f64 {
-    if a > 26.0 {
-        // exp(−a²) underflows: Λ < 1e-296.
-        return 0.0;
-    }
-    0.5 * ((-a * a).exp() * FRAC_1_SQRT_PI / a - erfc(a))
-}
-
 /// The unnormalized CDF cos θ (1 + erf x) + sin θ exp(−x²)/√π of the visible slope x̃.
 #[inline]
 fn slope_cdf_numerator(cos_t: f64, sin_t: f64, x: f64) -> f64 {
@@ -191,7 +186,12 @@ fn slope_guess(cos_t: f64, sin_t: f64, hi: f64, u: f64) -> (f64, f64) {
     // At the cap of 8 the numerator is 2 cos θ to rounding (erfc(−8) = 2 − 1e-29, and
     // k e^{−64} < 1e-28 against 2 cos θ ≥ 1.98).
     let cut = hi < SLOPE_LIMIT;
-    let (top, edge) = if cut { (erfc(-hi), k * (-hi * hi).exp()) } else { (2.0, 0.0) };
+    let (top, edge) = if cut {
+        let e = (-hi * hi).exp();
+        (erfc_with_exp(-hi, e), k * e)
+    } else {
+        (2.0, 0.0)
+    };
     let norm = cos_t * top + edge;
     let target = u * norm;
     let b = 2.0 * cos_t + 4.0 * k;
@@ -240,8 +240,9 @@ fn visible_slope_x(cos_t: f64, sin_t: f64, u: f64) -> f64 {
         x = 0.5 * (lo + hi);
     }
     for _ in 0..100 {
-        let e = (-x * x).exp() * FRAC_1_SQRT_PI;
-        let f = cos_t * erfc(-x) + sin_t * e - target;
+        let g = (-x * x).exp();
+        let e = g * FRAC_1_SQRT_PI;
+        let f = cos_t * erfc_with_exp(-x, g) + sin_t * e - target;
         if f == 0.0 {
             break;
         }
