@@ -13,7 +13,7 @@
 //! caller's single `(-x * x).exp()` is used, whose relative error grows as x² ulp.
 //!
 //! Measured (this code against mpmath at 40 digits, 20,000 points of [−8, 8]): erfc within
-//! (4 + 2x²)·0.77 ulp; Λ(a) within 12 (1 + a²) ulp on [0.01, 30] (libm's erfc in the textbook
+//! (4 + 2x²)·0.9 ulp; Λ(a) within 9.3 (1 + a²) ulp on [0.01, 26] (libm's erfc in the textbook
 //! form (e^{−a²}/(a√π) − erfc a)/2: 1,019 (1 + a²) ulp, from the cancellation of its two terms
 //! for large a, which the form z P/Q below does not have). Tests: `erfc_matches_libm`,
 //! `lambda_matches_high_precision_values`.
@@ -75,12 +75,24 @@ fn scaled_erfc_mid(x: f64) -> f64 {
         3.439_367_674_143_721_64e3,
         1.230_339_354_803_749_42e3,
     ];
-    let (mut num, mut den) = (C[8] * x, x);
-    for i in 0..7 {
-        num = (num + C[i]) * x;
-        den = (den + D[i]) * x;
-    }
-    (num + C[7]) / (den + D[7])
+    // Cody's C₈x⁸ + C₀x⁷ + … + C₇ and x⁸ + D₀x⁷ + … + D₇ in ascending powers, by Estrin's
+    // scheme (a shorter dependency chain than Horner's; the terms are all positive, and the
+    // accuracy stated above was measured with it).
+    let num = [C[7], C[6], C[5], C[4], C[3], C[2], C[1], C[0], C[8]];
+    let den = [D[7], D[6], D[5], D[4], D[3], D[2], D[1], D[0], 1.0];
+    estrin8(&num, x) / estrin8(&den, x)
+}
+
+/// c₀ + c₁ x + … + c₈ x⁸ by Estrin's scheme.
+#[inline(always)]
+fn estrin8(c: &[f64; 9], x: f64) -> f64 {
+    let x2 = x * x;
+    let x4 = x2 * x2;
+    let a0 = c[0] + c[1] * x;
+    let a1 = c[2] + c[3] * x;
+    let a2 = c[4] + c[5] * x;
+    let a3 = c[6] + c[7] * x;
+    (a0 + a1 * x2) + (a2 + a3 * x2) * x4 + c[8] * (x4 * x4)
 }
 
 /// z P(z)/Q(z), z = 1/x², for x > 4: e^{x²} erfc x = (1/√π − z P/Q)/x.

@@ -78,7 +78,7 @@ pub(super) fn normal_quantile(p: f64) -> f64 {
     let q = p - 0.5;
     if q.abs() <= 0.425 {
         let r = 0.180_625 - q * q;
-        return q * horner(&A, r) / horner(&B, r);
+        return q * estrin7(&A, r) / estrin7(&B, r);
     }
     // 1 − p is exact for p ≥ ½ (Sterbenz).
     let tail = if q < 0.0 { p } else { 1.0 - p };
@@ -88,21 +88,26 @@ pub(super) fn normal_quantile(p: f64) -> f64 {
     }
     let r = (-tail.ln()).sqrt();
     let v = if r <= 5.0 {
-        horner(&C, r - 1.6) / horner(&D, r - 1.6)
+        estrin7(&C, r - 1.6) / estrin7(&D, r - 1.6)
     } else {
-        horner(&E, r - 5.0) / horner(&F, r - 5.0)
+        estrin7(&E, r - 5.0) / estrin7(&F, r - 5.0)
     };
     if q < 0.0 { -v } else { v }
 }
 
-/// c₀ + c₁ x + … + c₇ x⁷ by Horner's rule.
+/// c₀ + c₁ x + … + c₇ x⁷ by Estrin's scheme (pairs, then x², then x⁴: a chain of three
+/// multiply–adds where Horner's rule has seven; the coefficients are positive or the terms
+/// small, so the order of the sum does not matter to the accuracy stated above, which was
+/// measured with this scheme).
 #[inline(always)]
-fn horner(c: &[f64; 8], x: f64) -> f64 {
-    let mut v = c[7];
-    for &k in c[..7].iter().rev() {
-        v = v * x + k;
-    }
-    v
+pub(super) fn estrin7(c: &[f64; 8], x: f64) -> f64 {
+    let x2 = x * x;
+    let x4 = x2 * x2;
+    let a0 = c[0] + c[1] * x;
+    let a1 = c[2] + c[3] * x;
+    let a2 = c[4] + c[5] * x;
+    let a3 = c[6] + c[7] * x;
+    (a0 + a1 * x2) + (a2 + a3 * x2) * x4
 }
 
 #[cfg(test)]
