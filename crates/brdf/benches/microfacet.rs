@@ -1,5 +1,5 @@
 //! eval, sample and pdf of the microfacet models (targets: GGX eval ≤ 30 ns, VNDF sample
-//! ≤ 60 ns, pdf ≤ 30 ns), with Lambertian and Phong n = 100 measured in the same run as the
+//! ≤ 60 ns, pdf ≤ 30 ns; Beckmann's VNDF sample ≤ 200 ns), with Lambertian and Phong n = 100 measured in the same run as the
 //! baseline (and `baseline/exp`, one `f64::exp`), so that figures read as ratios on a noisy
 //! machine. Each call cycles through 1024 precomputed inputs so nothing is constant-folded.
 //! Static dispatch on the concrete types, as a renderer would call them.
