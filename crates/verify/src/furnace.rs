@@ -195,6 +195,39 @@ pub fn furnace_curve(
     phi_o: f64,
     config: &IntegrationConfig,
 ) -> Result<FurnaceCurve, NonFinite> {
+    curve_with(m, phi_o, config, None)
+}
+
+/// The most a node's tolerance is loosened by [`furnace_curve_below`] (relative to E).
+pub const MAX_NODE_REL_TOL: f64 = 1e-6;
+
+/// The white-furnace curve of [`furnace_curve`] at the cost its verdict needs: each E to the
+/// tolerance its weight in E_avg allows — `config.rel_tol / (4 s³)` for the node at s = √μ
+/// (whose share of E_avg = 4 ∫ E s³ ds is its weight times 4 s³), at most
+/// [`MAX_NODE_REL_TOL`] and never tighter than `config.rel_tol` — so that the nodes' errors
+/// weigh on E_avg about `config.rel_tol` in total, as in [`furnace_curve`]. The grazing nodes
+/// (s ≤ 0.15, θo ≥ 88.7°: half the nodes, and of a narrow distribution by far the costliest:
+/// GGX α = 0.01, 1.2–1.9 M evaluations each at 1e-8, 0.26–0.44 M at 1e-6) are loosened most.
+/// A loosened E not shown at most `ceiling` (E + error ≤ ceiling), and the largest E, are
+/// computed again at `config.rel_tol`: the verdict and the figures it prints (E_avg, the
+/// largest E) rest on the same accuracy as before. `average_error` is the rule's (8 against 4
+/// points) plus the nodes' errors weighted as in both sums, plus the tail's bound.
+pub fn furnace_curve_below(
+    m: &dyn MicrofacetDistribution,
+    phi_o: f64,
+    config: &IntegrationConfig,
+    ceiling: f64,
+) -> Result<FurnaceCurve, NonFinite> {
+    curve_with(m, phi_o, config, Some(ceiling))
+}
+
+/// [`furnace_curve`] (`ceiling: None`) or [`furnace_curve_below`].
+fn curve_with(
+    m: &dyn MicrofacetDistribution,
+    phi_o: f64,
+    config: &IntegrationConfig,
+    ceiling: Option<f64>,
+) -> Result<FurnaceCurve, NonFinite> {
     debug_assert_eq!(S_PANELS[0], MIN_COS_THETA_O.sqrt());
     let (fine, coarse) = (gauss_legendre(8), gauss_legendre(4));
     // (s, weight of the fine rule, weight of the coarse rule)
@@ -204,25 +237,48 @@ pub fn furnace_curve(
         nodes.extend(fine.iter().map(|&(x, w)| (c + h * x, h * w, 0.0)));
         nodes.extend(coarse.iter().map(|&(x, w)| (c + h * x, 0.0, h * w)));
     }
+    let full = config.rel_tol;
+    let node_tol = |s: f64| match ceiling {
+        None => full,
+        Some(_) => (full / (4.0 * s * s * s)).clamp(full, MAX_NODE_REL_TOL.max(full)),
+    };
+    let at = |s: f64, tol: f64| -> Result<FurnacePoint, NonFinite> {
+        let theta = (s * s).acos();
+        let r = furnace_albedo(m, spherical_direction(theta, phi_o), &config.with_rel_tol(tol))?;
+        Ok(FurnacePoint {
+            theta_o_deg: theta.to_degrees(),
+            phi_o_deg: phi_o.to_degrees(),
+            albedo: r.value,
+            error_estimate: r.error_estimate,
+        })
+    };
     let values: Vec<Result<FurnacePoint, NonFinite>> = nodes
         .par_iter()
         .map(|&(s, _, _)| {
-            let theta = (s * s).acos();
-            let r = furnace_albedo(m, spherical_direction(theta, phi_o), config)?;
-            Ok(FurnacePoint {
-                theta_o_deg: theta.to_degrees(),
-                phi_o_deg: phi_o.to_degrees(),
-                albedo: r.value,
-                error_estimate: r.error_estimate,
-            })
+            let tol = node_tol(s);
+            let p = at(s, tol)?;
+            match ceiling {
+                Some(c) if tol > full && p.albedo + p.error_estimate > c => at(s, full),
+                _ => Ok(p),
+            }
         })
         .collect();
-    let values: Vec<FurnacePoint> = values.into_iter().collect::<Result<_, _>>()?;
-    let (mut fine_avg, mut coarse_avg) = (0.0, 0.0);
+    let mut values: Vec<FurnacePoint> = values.into_iter().collect::<Result<_, _>>()?;
+    // The largest E is a figure: at the full tolerance.
+    if let Some((i, &(s, _, _))) = nodes
+        .iter()
+        .enumerate()
+        .max_by(|a, b| values[a.0].albedo.total_cmp(&values[b.0].albedo))
+        .filter(|(_, n)| node_tol(n.0) > full)
+    {
+        values[i] = at(s, full)?;
+    }
+    let (mut fine_avg, mut coarse_avg, mut propagated) = (0.0, 0.0, 0.0);
     for (&(s, wf, wc), p) in nodes.iter().zip(&values) {
         let g = 4.0 * p.albedo * s * s * s;
         fine_avg += wf * g;
         coarse_avg += wc * g;
+        propagated += (wf + wc) * 4.0 * s * s * s * p.error_estimate;
     }
     let mut points = values;
     points.sort_by(|a, b| a.theta_o_deg.total_cmp(&b.theta_o_deg));
@@ -233,11 +289,16 @@ pub fn furnace_curve(
     // whole bound.
     let tail = MIN_COS_THETA_O * MIN_COS_THETA_O;
     let e_min = points.last().map_or(0.0, |p| p.albedo);
-    let worst_e = points.iter().map(|p| p.error_estimate).fold(0.0, f64::max);
+    // Every E to the same tolerance: the largest node error bounds each; loosened nodes:
+    // their errors as they weigh on the sums.
+    let nodes_error = match ceiling {
+        None => points.iter().map(|p| p.error_estimate).fold(0.0, f64::max),
+        Some(_) => propagated,
+    };
     Ok(FurnaceCurve {
         phi_o_deg: phi_o.to_degrees(),
         average: fine_avg + tail * e_min,
-        average_error: (fine_avg - coarse_avg).abs() + worst_e + tail * max_albedo.abs(),
+        average_error: (fine_avg - coarse_avg).abs() + nodes_error + tail * max_albedo.abs(),
         max_albedo,
         argmax_theta_o_deg: max.map_or(f64::NAN, |p| p.theta_o_deg),
         points,

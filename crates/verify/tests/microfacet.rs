@@ -13,8 +13,13 @@ use brdf::models::{Fresnel, Microfacet, MicrofacetSampling};
 use brdf::{Brdf, Lambertian, Rgb};
 use broken_models::{BrokenMicrofacet, Defect, ggx};
 use glam::DVec3;
+use verify::albedo::{Effort, albedo_estimate};
 use verify::checks::Figures;
-use verify::furnace::{furnace_albedo, furnace_albedo_over_normals, furnace_curve};
+use verify::furnace::{
+    MAX_NODE_REL_TOL, furnace_albedo, furnace_albedo_over_normals, furnace_curve,
+    furnace_curve_below,
+};
+use verify::integrate::IntegrationConfig;
 use verify::{CheckConfig, CheckName, CheckReport, checks_for, run_check};
 
 fn run(model: &dyn Brdf, name: CheckName) -> CheckReport {
@@ -201,6 +206,99 @@ fn white_furnace_agrees_with_an_integral_over_half_vectors() {
             assert!((sum - engine.value).abs() < 2e-5, "θo = {t}: {sum} vs {engine:?}");
         }
     }
+}
+
+/// The check's curve (`furnace_curve_below`: the grazing nodes' E to as little as
+/// `MAX_NODE_REL_TOL`) keeps error estimates that bound, over α from 0.01 to 1, isotropic
+/// and anisotropic (at the azimuth across the narrow width): at every eighth node from θo = 88.7°
+/// (θo ≥ 88.7°, up to 89.994°) against the engine at 1e-10, and at three nodes per model
+/// against a second method (the cells' tensor Gauss–Legendre rules of the energy check on the
+/// model's f·cos θi, F = 1), each within the two error estimates summed; E_avg against the
+/// curve at the full tolerance (GGX α = 0.3: the others' full curves cost seconds); the
+/// closed form 1 − ln 2 at α = 1, θo = 0.
+#[test]
+fn white_furnace_error_estimates_bound_with_loosened_grazing_nodes() {
+    const SECOND: Effort = Effort {
+        rel_tol: 1e-10,
+        orders: (8, 5),
+        grid_orders: (8, 5),
+        depth: 16,
+        max_evaluations: 1_000_000,
+        thorough_peak: true,
+        coarse_tol: 1e-10,
+    };
+    let config = IntegrationConfig::default().with_rel_tol(1e-8);
+    let fine = IntegrationConfig::default().with_rel_tol(1e-10);
+    let hc = Masking::HeightCorrelated;
+    let vndf = MicrofacetSampling::Vndf;
+    let cases = [
+        (microfacet(Distribution::Ggx, Alpha::Isotropic(0.01), hc, vndf), 0.0),
+        (microfacet(Distribution::Ggx, Alpha::Isotropic(0.3), hc, vndf), 0.0),
+        (microfacet(Distribution::Ggx, Alpha::Isotropic(1.0), hc, vndf), 0.0),
+        (
+            microfacet(
+                Distribution::Beckmann,
+                Alpha::Anisotropic(0.05, 0.2),
+                Masking::Separable,
+                vndf,
+            ),
+            0.5 * PI,
+        ),
+        (microfacet(Distribution::Ggx, Alpha::Anisotropic(1.0, 0.2), hc, vndf), 0.0),
+    ];
+    let mut loosened = 0;
+    let agree =
+        |m: &Microfacet, p: &verify::furnace::FurnacePoint, r: &verify::integrate::Integral| {
+            assert!(
+                (p.albedo - r.value).abs() <= p.error_estimate + r.error_estimate,
+                "{} θo = {}°: {p:?} vs {r:?}",
+                m.name(),
+                p.theta_o_deg
+            );
+        };
+    for (m, phi) in &cases {
+        let c = furnace_curve_below(m, *phi, &config, 1.0 + 1e-6).unwrap();
+        assert_eq!(c.points.len(), 49);
+        if m.alpha() == (1.0, 1.0) {
+            let normal = c.points.first().unwrap();
+            assert!(normal.theta_o_deg == 0.0);
+            let closed = 1.0 - LN_2;
+            assert!((normal.albedo - closed).abs() <= normal.error_estimate, "{normal:?}");
+        }
+        if m.alpha().0 == 0.3 {
+            let full = furnace_curve(m, *phi, &config).unwrap();
+            assert!(
+                (c.average - full.average).abs() <= c.average_error,
+                "{}: {} ± {:.1e} vs {}",
+                m.name(),
+                c.average,
+                c.average_error,
+                full.average
+            );
+        }
+        for (k, p) in c.points.iter().enumerate() {
+            let wo = spherical_direction(p.theta_o_deg.to_radians(), p.phi_o_deg.to_radians());
+            if p.theta_o_deg >= 88.7 && k % 8 == 0 {
+                loosened += 1;
+                agree(m, p, &furnace_albedo(m, wo, &fine).unwrap());
+                assert!(p.error_estimate <= 10.0 * MAX_NODE_REL_TOL, "{p:?}");
+            }
+            if k % 16 == 1 {
+                let (t, f) = (p.theta_o_deg.to_radians(), p.phi_o_deg.to_radians());
+                let a = albedo_estimate(m, t, f, &SECOND, f64::INFINITY).unwrap();
+                let r = verify::integrate::Integral {
+                    value: a.channels[0],
+                    error_estimate: a.error_estimate,
+                    cross_check: None,
+                    evaluations: a.evaluations,
+                    converged: a.converged,
+                    exhausted: !a.converged,
+                };
+                agree(m, p, &r);
+            }
+        }
+    }
+    assert!(loosened >= 5 * 3, "{loosened}");
 }
 
 #[test]

@@ -8,10 +8,12 @@ use serde::Serialize;
 
 use super::CheckConfig;
 use super::{CheckName, CheckReport, Figures};
-use crate::furnace::{FurnaceCurve, furnace_curve};
+use crate::furnace::{FurnaceCurve, furnace_curve_below};
 
 /// The relative tolerance of each E: the figures to 1e-8, a hundred times below the gain the
-/// check looks for (`Tolerances::energy`, 1e-6).
+/// check looks for (`Tolerances::energy`, 1e-6). The grazing nodes, whose weight in E_avg is
+/// small, are integrated less finely unless they come near 1 + tolerance or hold the largest
+/// E ([`furnace_curve_below`]).
 pub const FURNACE_REL_TOL: f64 = 1e-8;
 
 /// The figures of `white_furnace`.
@@ -42,7 +44,12 @@ pub fn check(model: &dyn Brdf, config: &CheckConfig) -> CheckReport {
     let mut curves = Vec::new();
     let mut non_finite = None;
     for &p in phis {
-        match furnace_curve(m, p, &config.integration.with_rel_tol(FURNACE_REL_TOL)) {
+        match furnace_curve_below(
+            m,
+            p,
+            &config.integration.with_rel_tol(FURNACE_REL_TOL),
+            1.0 + tol,
+        ) {
             Ok(c) => curves.push(c),
             Err(e) => {
                 non_finite = Some(e.to_string());
