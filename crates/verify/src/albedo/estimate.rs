@@ -10,9 +10,9 @@ use glam::DVec3;
 use super::{Albedo, AlbedoNonFinite};
 use crate::integrate::{CellAccuracy, Cells, Domain, PeakSearch, find_lobe, integrate_cells};
 
-/// Cells per lobe panel in the azimuth of the lobe frame for an anisotropic model that declares
-/// its lobe ([`Brdf::lobe`]); 2 otherwise, the halves on either side of the plane of the axis
-/// and the normal.
+/// Cells per lobe panel in the azimuth of the lobe frame for an anisotropic model whose lobe
+/// is declared ([`Brdf::lobe`]) or found; 2 otherwise, the halves on either side of the plane
+/// of the axis and the normal.
 pub const ANISOTROPIC_SECTORS: usize = 4;
 
 /// How an estimate is computed: the cells' accuracy and, for a model without a lobe hint,
@@ -104,16 +104,17 @@ pub fn albedo_estimate(
                     found
                 }
             };
-            // A declared anisotropic lobe is elongated in some azimuth of the lobe frame, not
+            // An anisotropic lobe is elongated in some azimuth of the lobe frame, not
             // symmetric about the plane of the axis and the normal: four sectors per panel
             // from the start save the splits in u that reaching it by four-way splits costs
             // (the max-albedo search of Beckmann (0.05, 0.2): 28.7 → 18.3 CPU s; eight:
-            // 18.1). Only for a model that declares its lobe: the error bound's safety factor
+            // 18.1; the scan of a hint-less GGX (0.1, 0.4): 7830 → 5632 evaluations per
+            // direction). Only for a lobe declared or found: the error bound's safety factor
             // was measured on the two-sector cells, and on a step across them (the stepped
-            // Lambertian of tests/albedo_errors.rs, no hint) four sectors let both rules agree
-            // while 85 times their difference off.
+            // Lambertian of tests/albedo_errors.rs, where no lobe is found) four sectors let
+            // both rules agree while 85 times their difference off.
             let sectors =
-                if declared.is_some() && !model.is_isotropic() { ANISOTROPIC_SECTORS } else { 2 };
+                if hint.is_some() && !model.is_isotropic() { ANISOTROPIC_SECTORS } else { 2 };
             Cells::lobe_sectors(hint.map_or(DVec3::Z, |h| h.axis), hint.map(|h| h.width), sectors)
         }
     };
