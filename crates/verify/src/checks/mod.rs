@@ -186,7 +186,7 @@ pub fn verify_model(model: &dyn Brdf, checks: &[CheckName], config: &CheckConfig
 /// [`verify_model`], calling `done` with each check's report as it finishes (in any order; a
 /// progress bar's tick). The checks run concurrently (rayon), each as it would alone — the
 /// reports are those of [`run_check`], in the order of `checks` — except that the ∫ pdf of
-/// `pdf_normalization` and `sampling` ([`pdf_integral`]) is computed once for both, while the
+/// `pdf_normalization` and `sampling` ([`pdf_integral()`]) is computed once for both, while the
 /// other checks run.
 pub fn verify_model_with(
     model: &dyn Brdf,

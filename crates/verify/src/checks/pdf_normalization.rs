@@ -1,6 +1,6 @@
 //! `pdf_normalization`: ∫_{S²} pdf(wi, wo) dωi = 1 − P(sample(wo, ·) returns None), and ≤ 1.
 //!
-//! The integral is computed by the engine over the whole sphere ([`super::pdf_integral`]: a
+//! The integral is computed by the engine over the whole sphere ([`super::pdf_integral()`]: a
 //! density below the horizon, where `sample` never goes, is a defect this check must see);
 //! P(None) is estimated by counting the failed draws of `failure_draws` random `u`. The two
 //! must agree within the binomial standard error: |z| ≤ z* with z* the two-sided normal

@@ -1,6 +1,6 @@
 //! `sampling`: the chi-square test of [`crate::chi2`] at each outgoing direction of the
 //! configuration, the significance shared among them by the Šidák correction; the failure bin
-//! of each from ∫ pdf over the sphere as `pdf_normalization` computes it ([`super::pdf_integral`]).
+//! of each from ∫ pdf over the sphere as `pdf_normalization` computes it ([`super::pdf_integral()`]).
 
 use brdf::Brdf;
 use brdf::sampler::BrdfAt;
