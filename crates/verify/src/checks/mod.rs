@@ -125,16 +125,12 @@ fn run_check_with(
     config: &CheckConfig,
     integrals: Option<&PdfIntegrals>,
 ) -> CheckReport {
-    let integrals = || match integrals {
-        Some(i) => std::borrow::Cow::Borrowed(i),
-        None => std::borrow::Cow::Owned(PdfIntegrals::compute(model, config)),
-    };
     match name {
         CheckName::Positivity => positivity::check(model, config),
         CheckName::Reciprocity => reciprocity::check(model, config),
         CheckName::EnergyConservation => energy::check(model, config),
-        CheckName::PdfNormalization => pdf_normalization::check_with(model, config, &integrals()),
-        CheckName::Sampling => sampling::check_with(model, config, &integrals()),
+        CheckName::PdfNormalization => pdf_normalization::check_with(model, config, integrals),
+        CheckName::Sampling => sampling::check_with(model, config, integrals),
         CheckName::SampleWeight => sample_weight::check(model, config),
         CheckName::PdfSupport => pdf_support::check(model, config),
         CheckName::NdfNormalization => ndf_normalization::check(model, config),

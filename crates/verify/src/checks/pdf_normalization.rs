@@ -52,12 +52,16 @@ pub struct PdfNormalizationFigures {
 
 /// Runs the check.
 pub fn check(model: &dyn Brdf, config: &CheckConfig) -> CheckReport {
-    check_with(model, config, &PdfIntegrals::compute(model, config))
+    check_with(model, config, None)
 }
 
 /// Runs the check on integrals already computed (by [`PdfIntegrals::compute`] for the same
-/// model and configuration).
-pub fn check_with(model: &dyn Brdf, config: &CheckConfig, integrals: &PdfIntegrals) -> CheckReport {
+/// model and configuration); those missing, or all with `None`, are computed here.
+pub fn check_with(
+    model: &dyn Brdf,
+    config: &CheckConfig,
+    integrals: Option<&PdfIntegrals>,
+) -> CheckReport {
     let wos = config.outgoing_directions(model);
     let alpha1 = crate::shared::sidak(config.significance, wos.len());
     let critical = Normal::standard().inverse_cdf(1.0 - 0.5 * alpha1);
@@ -65,8 +69,9 @@ pub fn check_with(model: &dyn Brdf, config: &CheckConfig, integrals: &PdfIntegra
     let mut points = Vec::new();
     let mut non_finite = None;
     for (i, &wo) in wos.iter().enumerate() {
-        let integral =
-            integrals.get(wo).unwrap_or_else(|| pdf_integral(model, wo, &config.integration));
+        let integral = integrals
+            .and_then(|i| i.get(wo))
+            .unwrap_or_else(|| pdf_integral(model, wo, &config.integration));
         let r = match integral {
             Ok(r) => r,
             Err(e) => {

@@ -139,12 +139,17 @@ pub fn combine(
 
 /// Runs the check.
 pub fn check(model: &dyn Brdf, config: &CheckConfig) -> CheckReport {
-    check_with(model, config, &PdfIntegrals::compute(model, config))
+    check_with(model, config, None)
 }
 
 /// Runs the check with the failure bins of its tests taken from integrals already computed (by
-/// [`PdfIntegrals::compute`] for the same model and configuration).
-pub fn check_with(model: &dyn Brdf, config: &CheckConfig, integrals: &PdfIntegrals) -> CheckReport {
+/// [`PdfIntegrals::compute`] for the same model and configuration); those missing, or all
+/// with `None`, are computed here.
+pub fn check_with(
+    model: &dyn Brdf,
+    config: &CheckConfig,
+    integrals: Option<&PdfIntegrals>,
+) -> CheckReport {
     let c = chi2_config(model, config);
     let run: Result<Vec<DirectionTest>, _> = config
         .outgoing_directions(model)
@@ -153,8 +158,9 @@ pub fn check_with(model: &dyn Brdf, config: &CheckConfig, integrals: &PdfIntegra
         .map(|(i, wo)| {
             let c = Chi2Config { seed: c.seed.wrapping_add(i as u64), ..c };
             let at = BrdfAt::new(model, wo);
-            let total =
-                integrals.get(wo).unwrap_or_else(|| pdf_integral(model, wo, &config.integration));
+            let total = integrals
+                .and_then(|i| i.get(wo))
+                .unwrap_or_else(|| pdf_integral(model, wo, &config.integration));
             let test = Chi2Test::new(&at, &c)?.with_pdf_integral(total).run();
             Ok::<_, Chi2Error>(DirectionTest { wo: wo.into(), test })
         })
