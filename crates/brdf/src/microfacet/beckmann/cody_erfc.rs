@@ -18,6 +18,8 @@
 //! for large a, which the form z P/Q below does not have). Tests: `erfc_matches_libm`,
 //! `lambda_matches_high_precision_values`.
 
+use super::quantile::estrin7;
+
 /// 1/√π.
 const FRAC_1_SQRT_PI: f64 = 0.564_189_583_547_756_3;
 
@@ -83,16 +85,13 @@ fn scaled_erfc_mid(x: f64) -> f64 {
     estrin8(&num, x) / estrin8(&den, x)
 }
 
-/// c₀ + c₁ x + … + c₈ x⁸ by Estrin's scheme.
+/// c₀ + c₁ x + … + c₈ x⁸ by Estrin's scheme: the degree-7 part's ([`estrin7`]) plus c₈ x⁸.
 #[inline(always)]
 fn estrin8(c: &[f64; 9], x: f64) -> f64 {
     let x2 = x * x;
     let x4 = x2 * x2;
-    let a0 = c[0] + c[1] * x;
-    let a1 = c[2] + c[3] * x;
-    let a2 = c[4] + c[5] * x;
-    let a3 = c[6] + c[7] * x;
-    (a0 + a1 * x2) + (a2 + a3 * x2) * x4 + c[8] * (x4 * x4)
+    let [c0, c1, c2, c3, c4, c5, c6, c7, c8] = *c;
+    estrin7(&[c0, c1, c2, c3, c4, c5, c6, c7], x) + c8 * (x4 * x4)
 }
 
 /// z P(z)/Q(z), z = 1/x², for x > 4: e^{x²} erfc x = (1/√π − z P/Q)/x.
