@@ -40,9 +40,16 @@ pub fn terrain_triangles() -> Vec<[DVec3; 3]> {
         let (x, y) = (-4.0 + 8.0 * i as f64 / n as f64, -4.0 + 8.0 * j as f64 / n as f64);
         DVec3::new(x, y, terrain_height(x, y))
     };
-    let mut tris = Vec::with_capacity(2 * n * n);
-    for i in 0..n {
-        for j in 0..n {
+    grid_triangles(n, n, p)
+}
+
+/// The two triangles of every cell of an `nu` × `nv` grid of vertices `p(i, j)`
+/// (i ≤ nu, j ≤ nv), cell by cell in the order (i, j): (i, j) (i+1, j) (i+1, j+1) and
+/// (i, j) (i+1, j+1) (i, j+1).
+pub fn grid_triangles(nu: usize, nv: usize, p: impl Fn(usize, usize) -> DVec3) -> Vec<[DVec3; 3]> {
+    let mut tris = Vec::with_capacity(2 * nu * nv);
+    for i in 0..nu {
+        for j in 0..nv {
             tris.push([p(i, j), p(i + 1, j), p(i + 1, j + 1)]);
             tris.push([p(i, j), p(i + 1, j + 1), p(i, j + 1)]);
         }
@@ -68,14 +75,7 @@ pub fn torus_triangles() -> Vec<[DVec3; 3]> {
             0.35 * v.sin(),
         )
     };
-    let mut tris = Vec::with_capacity(2 * nu * nv);
-    for i in 0..nu {
-        for j in 0..nv {
-            tris.push([p(i, j), p(i + 1, j), p(i + 1, j + 1)]);
-            tris.push([p(i, j), p(i + 1, j + 1), p(i, j + 1)]);
-        }
-    }
-    tris
+    grid_triangles(nu, nv, p)
 }
 
 /// The torus and `RAYS` rays leaving the centroids of its triangles, in surface order (as a

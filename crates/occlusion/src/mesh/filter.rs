@@ -237,14 +237,7 @@ mod tests {
             let (x, y) = (-1.0 + 2.0 * i as f64 / n as f64, -1.0 + 2.0 * j as f64 / n as f64);
             DVec3::new(x, y, 0.3 * (3.0 * x).sin() * (2.0 * y).cos()) * scale + translate
         };
-        let mut tris = Vec::new();
-        for i in 0..n {
-            for j in 0..n {
-                tris.push([p(i, j), p(i + 1, j), p(i + 1, j + 1)]);
-                tris.push([p(i, j), p(i + 1, j + 1), p(i, j + 1)]);
-            }
-        }
-        tris
+        crate::mesh::benchmark::grid_triangles(n, n, p)
     }
 
     /// What the filter does with the f64 test's hits at t > 0 over rays aimed at the vertices,
