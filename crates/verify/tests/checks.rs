@@ -166,6 +166,38 @@ fn pdf_normalization_fails_on_a_scaled_pdf_and_passes_on_correct_models() {
     assert!(grazing.implied_failure > 0.3, "{grazing:?}");
 }
 
+/// Where draws fail, ∫ pdf is computed only as accurately as the failure count can use (an
+/// error at most a quarter of its standard error), its error bound still bounds, and a
+/// failure probability off by 1.5× the shift the report says it detects is rejected. The
+/// reference: the share of a clamped-cosine lobe about the mirror direction that lies above
+/// the horizon, (1 + cos θo)/2 (the sky view factor of a plane tilted by θo).
+#[test]
+fn pdf_normalization_detects_the_shift_it_states_on_the_integral_it_needs() {
+    use verify::checks::pdf_integral::{SE_FRACTION, failure_standard_error};
+    let model = phong(1.0, PhongNormalization::Lobe);
+    let r = assert_passes(&model, CheckName::PdfNormalization);
+    let Figures::PdfNormalization(f) = &r.figures else { panic!() };
+    assert!(r.summary.contains("rejects with probability 0.99"), "{}", r.summary);
+    let mut failing_directions = 0;
+    for d in &f.directions {
+        let exact = 0.5 * (1.0 + d.wo.vector[2]);
+        assert!((d.pdf_integral - exact).abs() <= d.error_estimate, "{d:?}: {exact}");
+        if d.implied_failure > 0.01 {
+            failing_directions += 1;
+            let se = failure_standard_error(d.implied_failure, f.draws);
+            assert!(d.error_estimate <= SE_FRACTION * se * 1.01, "{d:?}, se {se:e}");
+        }
+        assert!(d.detectable_shift > 0.0 && d.detectable_shift <= f.detectable_shift);
+    }
+    assert!(failing_directions >= 2, "{:?}", f.directions);
+    let grazing = f.directions.last().unwrap();
+    let scale = 1.0 - 1.5 * grazing.detectable_shift / grazing.pdf_integral;
+    assert!(scale < 1.0 && scale > 0.95, "{scale}");
+    let broken = ScaledPdf { inner: phong(1.0, PhongNormalization::Lobe), scale };
+    let r = assert_fails(&broken, CheckName::PdfNormalization);
+    assert!(r.summary.contains("of the draws failed"), "{}", r.summary);
+}
+
 #[test]
 fn sampling_fails_on_a_two_percent_pdf_and_a_mismatched_sampler() {
     let r = assert_fails(&PdfShapeOff, CheckName::Sampling);

@@ -4,7 +4,11 @@
 //! density below the horizon, where `sample` never goes, is a defect this check must see);
 //! P(None) is estimated by counting the failed draws of `failure_draws` random `u`. The two
 //! must agree within the binomial standard error: |z| ≤ z* with z* the two-sided normal
-//! quantile at the Šidák-corrected level.
+//! quantile at the Šidák-corrected level, z = (fraction − (1 − ∫ pdf)) / (se + the integral's
+//! error estimate). The integral is only as accurate as this comparison can use (see
+//! [`super::pdf_integral()`]), and the figures state the power that leaves: at each direction
+//! the smallest shift of the failure probability that the test rejects with probability 0.99,
+//! (z* + z₀.₉₉)·(se + error), and its largest over the directions.
 
 use brdf::Brdf;
 use rayon::prelude::*;
@@ -29,8 +33,10 @@ pub struct PdfNormalizationPoint {
     pub failure_fraction: f64,
     /// 1 − ∫ pdf: the failure probability the pdf implies.
     pub implied_failure: f64,
-    /// (failure_fraction − implied_failure) / standard error.
+    /// (failure_fraction − implied_failure) / (standard error + error estimate).
     pub z: f64,
+    /// The smallest |failure probability − implied_failure| rejected with probability 0.99.
+    pub detectable_shift: f64,
 }
 
 /// The figures of `pdf_normalization`.
@@ -44,6 +50,9 @@ pub struct PdfNormalizationFigures {
     pub critical_z: f64,
     /// The largest ∫ pdf; must not exceed 1 (+ its error and 1e-9).
     pub max_pdf_integral: f64,
+    /// The largest [`PdfNormalizationPoint::detectable_shift`]: a failure probability off by
+    /// at least this much at any one direction is rejected with probability 0.99.
+    pub detectable_shift: f64,
     /// Draws per direction.
     pub draws: usize,
     /// The first non-finite pdf met, if any.
@@ -65,13 +74,13 @@ pub fn check_with(
     let wos = config.outgoing_directions(model);
     let alpha1 = crate::shared::sidak(config.significance, wos.len());
     let critical = Normal::standard().inverse_cdf(1.0 - 0.5 * alpha1);
+    let z_power = Normal::standard().inverse_cdf(0.99);
     let draws = config.failure_draws;
     let mut points = Vec::new();
     let mut non_finite = None;
     for (i, &wo) in wos.iter().enumerate() {
-        let integral = integrals
-            .and_then(|i| i.get(wo))
-            .unwrap_or_else(|| pdf_integral(model, wo, &config.integration));
+        let integral =
+            integrals.and_then(|i| i.get(wo)).unwrap_or_else(|| pdf_integral(model, wo, config));
         let r = match integral {
             Ok(r) => r,
             Err(e) => {
@@ -92,6 +101,7 @@ pub fn check_with(
         let p = implied.clamp(0.0, 1.0);
         let se = (p * (1.0 - p)).max(1.0 / n).sqrt() / n.sqrt();
         let z = (frac - implied) / (se + r.error_estimate);
+        let detectable_shift = (critical + z_power) * (se + r.error_estimate);
         points.push(PdfNormalizationPoint {
             wo: wo.into(),
             pdf_integral: r.value,
@@ -99,10 +109,12 @@ pub fn check_with(
             failure_fraction: frac,
             implied_failure: implied,
             z,
+            detectable_shift,
         });
     }
     let max_abs_z = points.iter().map(|p| p.z.abs()).fold(0.0, f64::max);
     let max_int = points.iter().map(|p| p.pdf_integral).fold(f64::NEG_INFINITY, f64::max);
+    let detectable = points.iter().map(|p| p.detectable_shift).fold(0.0, f64::max);
     let over = points.iter().find(|p| p.pdf_integral > 1.0 + p.error_estimate + 1e-9);
     let worst = points.iter().max_by(|a, b| a.z.abs().total_cmp(&b.z.abs()));
     let passed = non_finite.is_none() && over.is_none() && max_abs_z <= critical;
@@ -117,7 +129,8 @@ pub fn check_with(
         )
     } else {
         format!(
-            "∫ pdf = 1 − P(fail) at {} directions (max |z| = {max_abs_z:.2} ≤ {critical:.2})",
+            "∫ pdf = 1 − P(fail) at {} directions (max |z| = {max_abs_z:.2} ≤ {critical:.2}); \
+             rejects with probability 0.99 a failure probability off by ≥ {detectable:.2e}",
             points.len()
         )
     };
@@ -130,6 +143,7 @@ pub fn check_with(
             max_abs_z,
             critical_z: critical,
             max_pdf_integral: max_int,
+            detectable_shift: detectable,
             draws: draws / 16 * 16,
             non_finite,
         }),

@@ -160,7 +160,7 @@ pub fn check_with(
             let at = BrdfAt::new(model, wo);
             let total = integrals
                 .and_then(|i| i.get(wo))
-                .unwrap_or_else(|| pdf_integral(model, wo, &config.integration));
+                .unwrap_or_else(|| pdf_integral(model, wo, config));
             let test = Chi2Test::new(&at, &c)?.with_pdf_integral(total).run();
             Ok::<_, Chi2Error>(DirectionTest { wo: wo.into(), test })
         })
