@@ -139,6 +139,9 @@ pub struct Rgl {
     rgb_entries: usize,
     /// The angular width of the specular lobe, from the NDF ([`lobe_width`]).
     lobe_width: f64,
+    /// The key of [`LAST_FIRST`]: unique to the loaded file (its clones share it, and share
+    /// every table [`First`] depends on).
+    id: u64,
 }
 
 impl Rgl {
@@ -235,6 +238,7 @@ impl Rgl {
             negative_entries,
             rgb_entries: f.rgb.data.len() / 3,
             lobe_width: lobe_width(&f.ndf),
+            id: NEXT_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
         })
     }
 
@@ -280,10 +284,25 @@ impl Rgl {
         self.reduction
     }
 
+    /// [`Rgl::locate_first`] of `wo`, from this thread's last one when it is the same model
+    /// and the same direction bit for bit ([`LAST_FIRST`]).
+    #[inline]
+    fn first(&self, wo: DVec3) -> First {
+        let key: FirstKey = (self.id, [wo.x.to_bits(), wo.y.to_bits(), wo.z.to_bits()]);
+        LAST_FIRST.with(|last| match last.get() {
+            Some((k, f)) if k == key => f,
+            _ => {
+                let f = self.locate_first(wo);
+                last.set(Some((key, f)));
+                f
+            }
+        })
+    }
+
     /// The first direction — our `wo`, above the horizon — folded, with its polar angle,
     /// the azimuth the tensors see (0 for a rotation-invariant file) and its slices.
     #[inline]
-    fn first(&self, wo: DVec3) -> First {
+    fn locate_first(&self, wo: DVec3) -> First {
         let fold = Fold::for_first(self.reduction, wo);
         let first = fold.apply(wo);
         let theta = elevation(first);
@@ -361,7 +380,24 @@ impl Rgl {
     }
 }
 
+/// A model's id and the bits of `wo`.
+type FirstKey = (u64, [u64; 3]);
+
+/// The source of [`Rgl`]'s ids.
+static NEXT_ID: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+
+thread_local! {
+    /// The last [`First`] located on this thread, keyed by the model's id and `wo`'s bits: the
+    /// integrals and scans of `verify` and `albedo` call `eval`/`pdf` at one `wo` for
+    /// thousands of `wi` in a row, and locating `wo` (its fold, one or two arc tangents, its
+    /// parameter slices) is about a sixth of a call. A pure function's memo: the values are
+    /// those of [`Rgl::locate_first`] bit for bit.
+    static LAST_FIRST: std::cell::Cell<Option<(FirstKey, First)>> =
+        const { std::cell::Cell::new(None) };
+}
+
 /// The first direction of a pair (our `wo`) in the tensors' coordinates.
+#[derive(Clone, Copy)]
 struct First {
     /// The symmetry fold of the pair (the identity for reduction 1).
     fold: Fold,

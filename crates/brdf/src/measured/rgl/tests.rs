@@ -651,3 +651,32 @@ fn files_load_by_extension_and_through_specs() {
     let e = crate::spec::load_model(broken.to_str().unwrap()).err().unwrap().to_string();
     assert!(e.contains("broken.bsdf") && e.contains("truncated"), "{e}");
 }
+
+/// The memo of the located `wo` ([`LAST_FIRST`]) is the model's and the direction's: two
+/// materials evaluated in turn at the same `wo`, and directions that differ in their last
+/// bit, give what each gives on a fresh thread, where nothing is remembered.
+#[test]
+fn the_located_wo_is_remembered_per_model_and_per_direction() {
+    let a = Synth::default().build();
+    // Other θi nodes: `wo`'s slices and weights differ, so a memo shared between the two
+    // models would give `b` the slices of `a`.
+    let b = Synth {
+        theta_i: vec![0.0, 0.3, 0.9, FRAC_PI_2],
+        rgb: Box::new(|_, _, c, x, _| 0.4 - 0.1 * c as f64 + 0.1 * x),
+        ..Synth::default()
+    }
+    .build();
+    let wo = dir(40.0, 30.0);
+    let wo_next = DVec3::new(wo.x, wo.y, f64::from_bits(wo.z.to_bits() + 1));
+    let wi = dir(25.0, 200.0);
+    let fresh = |m: &Rgl, wo: DVec3| {
+        std::thread::scope(|s| s.spawn(|| (m.eval(wi, wo), m.pdf(wi, wo))).join().unwrap())
+    };
+    let expected = [fresh(&a, wo), fresh(&b, wo), fresh(&a, wo_next)];
+    assert_ne!(expected[0].0, expected[1].0);
+    for _ in 0..2 {
+        assert_eq!((a.eval(wi, wo), a.pdf(wi, wo)), expected[0]);
+        assert_eq!((b.eval(wi, wo), b.pdf(wi, wo)), expected[1]);
+        assert_eq!((a.eval(wi, wo_next), a.pdf(wi, wo_next)), expected[2]);
+    }
+}
