@@ -4,6 +4,7 @@
 //! evaluations on any albedo).
 
 use brdf::Brdf;
+use brdf::batch::{Directions, RgbBatch};
 use brdf::geometry::spherical_direction;
 use glam::DVec3;
 
@@ -127,7 +128,10 @@ pub fn albedo_estimate(
         ceiling,
         coarse_tol: effort.coarse_tol,
     };
-    let r = integrate_cells(&g, &cells, &accuracy).map_err(|e| AlbedoNonFinite {
+    // The cells' points in batches, through the model's vectorised kernel where it has one
+    // (bit for bit its `eval_cos`).
+    let batch = |wi: &Directions, out: &mut RgbBatch| model.eval_cos_many(wo, wi, out);
+    let r = integrate_cells(&batch, &cells, &accuracy).map_err(|e| AlbedoNonFinite {
         wi: e.direction,
         wo,
         value: e.value,

@@ -22,9 +22,12 @@
 //!    anisotropic models) over the neighbouring scan points with [`Effort::LOCATE`], moved on
 //!    while the best point is at an end of the bracket, until the bracket is below 1e-7 rad or
 //!    the two values compared differ by no more than their error bounds or 1e-3 of the
-//!    tolerance (or of the maximum's distance below the ceiling, when larger).
+//!    tolerance (or of the maximum's distance below the ceiling, when larger): the
+//!    resolution. Their albedos are computed to a tenth of it (at most 1e-4 of the albedo),
+//!    no finer: a maximum far below the ceiling is located only as finely as its verdict needs.
 //! 4. **Value.** The engine's cross-checked albedo at the best located maximum (and at every
-//!    other located maximum that the best one does not clear) is the result.
+//!    other located maximum that the best one does not clear) is the result; a direction the
+//!    engine already settled in step 2 is not integrated again.
 //!
 //! A gain is found when it covers a scan point: any cone of half-angle 1.6° (isotropic
 //! models: any band of θo 0.5° wide) holds one, and there the estimate's bound makes the
@@ -49,6 +52,8 @@ use crate::integrate::IntegrationConfig;
 pub const LOCAL_MAXIMA: usize = 3;
 /// How many undecided scan points the engine settles at most.
 pub const MAX_ENGINE_SETTLES: usize = 16;
+/// The loosest relative target of the local search's albedos (see [`max_albedo`]).
+const LOCATE_LOOSEST: f64 = 1e-4;
 /// Scan points settled at once (in parallel) by the second estimate.
 const SETTLE_BATCH: usize = 16;
 
@@ -390,18 +395,24 @@ pub fn max_albedo(
     standing_out.sort_by(|a, b| b.1.total_cmp(&a.1));
     maxima.truncate(LOCAL_MAXIMA);
     maxima.extend(standing_out.iter().take(LOCAL_MAXIMA).map(|&(i, _)| i));
-    let cache = Cached {
-        model,
-        effort: Effort::LOCATE,
-        ceiling: f64::INFINITY,
-        memo: Mutex::new(HashMap::new()),
-        computed: Default::default(),
-    };
     // The golden sections resolve a thousandth of the tolerance, or of the distance from the
     // best scan point to the ceiling when that is larger: a maximum far below the ceiling is
     // located less finely.
     let best_scan = scan.iter().map(|a| a.max_channel()).fold(f64::NEG_INFINITY, f64::max);
     let resolution = 1e-3 * (ceiling - 1.0).abs().max(ceiling - best_scan).max(1e-9);
+    // Their albedos need only resolve that: a tenth of it (relative to the best scan value,
+    // between LOCATE's 1e-10 and LOCATE_LOOSEST), so that two values compared differ by
+    // more than their error bounds wherever they differ by more than the resolution. The
+    // reported maximum is the engine's, at the point located.
+    let rel_tol = (0.1 * resolution / best_scan.abs().max(f64::MIN_POSITIVE))
+        .clamp(Effort::LOCATE.rel_tol, LOCATE_LOOSEST);
+    let cache = Cached {
+        model,
+        effort: Effort { rel_tol, ..Effort::LOCATE },
+        ceiling: f64::INFINITY,
+        memo: Mutex::new(HashMap::new()),
+        computed: Default::default(),
+    };
     let located: Vec<Albedo> = maxima
         .par_iter()
         .map(|&i| locate(&cache, set, set.directions[i], isotropic, resolution))
@@ -414,10 +425,18 @@ pub fn max_albedo(
         .copied()
         .max_by(|a, b| a.max_channel().total_cmp(&b.max_channel()))
         .ok_or(AlbedoNonFinite { wi: DVec3::Z, wo: DVec3::Z, value: f64::NAN })?;
-    engine.push(albedo(model, best.theta_o, best.phi_o, config)?);
+    // The engine is deterministic: a direction it settled in step 2 is not integrated again.
+    let by_engine = |a: &Albedo, engine: &mut Vec<Albedo>| {
+        let same = |e: &Albedo| e.theta_o == a.theta_o && e.phi_o == a.phi_o;
+        if !engine.iter().any(same) {
+            engine.push(albedo(model, a.theta_o, a.phi_o, config)?);
+        }
+        Ok::<(), AlbedoNonFinite>(())
+    };
+    by_engine(&best, &mut engine)?;
     for a in &located {
         if a != &best && standing(a, ceiling) != Standing::Below {
-            engine.push(albedo(model, a.theta_o, a.phi_o, config)?);
+            by_engine(a, &mut engine)?;
         }
     }
     computed += engine.len();

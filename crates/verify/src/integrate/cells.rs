@@ -23,7 +23,10 @@
 
 use std::collections::BinaryHeap;
 
-use brdf::{IncidentGrid, Rgb};
+use brdf::IncidentGrid;
+#[cfg(test)]
+use brdf::Rgb;
+use brdf::batch::{Directions, RgbBatch};
 use std::f64::consts::PI;
 
 use glam::DVec3;
@@ -218,66 +221,95 @@ struct Integrator<'a, F: ?Sized> {
     check_rule: &'static [(f64, f64)],
     evaluations: u64,
     bad: Option<NonFinite>,
+    /// The points of the cell being integrated (both rules), their weights, and the values
+    /// of g there: one batch per cell, so that models with a vectorised kernel
+    /// ([`brdf::Brdf::eval_cos_many`]) evaluate it four lanes at a time.
+    points: Directions,
+    weights: Vec<f64>,
+    values: RgbBatch,
 }
 
-impl<F: Fn(DVec3) -> Rgb + ?Sized> Integrator<'_, F> {
+impl<F: Fn(&Directions, &mut RgbBatch) + ?Sized> Integrator<'_, F> {
     fn sums(&mut self, r: Rect) -> CellSums {
         let (uc, uh) = (0.5 * (r.u0 + r.u1), 0.5 * (r.u1 - r.u0));
         let (vc, vh) = (0.5 * (r.v0 + r.v1), 0.5 * (r.v1 - r.v0));
         let mut out = CellSums { value: [0.0; 3], check: [0.0; 3], magnitude: 0.0 };
+        if self.bad.is_some() {
+            return out;
+        }
+        // The points of both rules, in the order the sums take them.
+        self.points.clear();
+        self.weights.clear();
+        let mut ends = [0; 2];
         for (k, nodes) in [self.value_rule, self.check_rule].into_iter().enumerate() {
-            let mut sum = [0.0; 3];
             for &(x, wx) in nodes {
                 let Some(row) = self.cells.row(r.panel, uc + uh * x) else { continue };
                 for &(y, wy) in nodes {
                     let (w, jac) = self.cells.point(&row, vc + vh * y);
-                    let weight = wx * wy * uh * vh * jac;
-                    let g = self.eval(w);
-                    for c in 0..3 {
-                        sum[c] += weight * g[c];
-                    }
-                    if k == 0 {
-                        out.magnitude += weight * g.0.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-                    }
+                    self.points.push(w);
+                    self.weights.push(wx * wy * uh * vh * jac);
                 }
             }
-            if k == 0 { out.value = sum } else { out.check = sum }
+            ends[k] = self.weights.len();
+        }
+        (self.g)(&self.points, &mut self.values);
+        self.evaluations += self.weights.len() as u64;
+        let [r_, g_, b_] = [&self.values.r, &self.values.g, &self.values.b];
+        for i in 0..self.weights.len() {
+            let g = [r_[i], g_[i], b_[i]];
+            if let Some(&v) = g.iter().find(|v| !v.is_finite()) {
+                self.bad = Some(NonFinite { direction: self.points.get(i), value: v });
+                return out;
+            }
+            let weight = self.weights[i];
+            let sum = if i < ends[0] { &mut out.value } else { &mut out.check };
+            for c in 0..3 {
+                sum[c] += weight * g[c];
+            }
+            if i < ends[0] {
+                out.magnitude += weight * g.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            }
         }
         out
     }
+}
 
-    #[inline]
-    fn eval(&mut self, w: DVec3) -> Rgb {
-        if self.bad.is_some() {
-            return Rgb::ZERO;
+/// A pointwise integrand as the batch one [`integrate_cells`] takes.
+#[cfg(test)]
+pub(crate) fn pointwise(g: impl Fn(DVec3) -> Rgb) -> impl Fn(&Directions, &mut RgbBatch) {
+    move |w: &Directions, out: &mut RgbBatch| {
+        out.resize(w.len());
+        for i in 0..w.len() {
+            out.set(i, g(w.get(i)));
         }
-        self.evaluations += 1;
-        let g = (self.g)(w);
-        if let Some(&v) = g.0.iter().find(|v| !v.is_finite()) {
-            self.bad = Some(NonFinite { direction: w, value: v });
-            return Rgb::ZERO;
-        }
-        g
     }
 }
 
 /// ∫ g dω over the upper hemisphere on `cells` (see the module documentation); a non-finite
-/// value of g is an error carrying its direction. Single-threaded: callers run many at once.
+/// value of g is an error carrying its direction. `g` evaluates a batch of directions into
+/// `out` (resized to their number), each as the pointwise integrand would: the sums are
+/// taken point by point in a fixed order, so the result does not depend on how `g` computes
+/// its batch. Single-threaded: callers run many at once.
 pub(crate) fn integrate_cells<F>(
     g: &F,
     cells: &Cells,
     accuracy: &CellAccuracy,
 ) -> Result<CellEstimate, NonFinite>
 where
-    F: Fn(DVec3) -> Rgb + ?Sized,
+    F: Fn(&Directions, &mut RgbBatch) + ?Sized,
 {
+    let (value_rule, check_rule) = (rule(accuracy.orders.0), rule(accuracy.orders.1));
+    let n = value_rule.len().pow(2) + check_rule.len().pow(2);
     let mut it = Integrator {
         g,
         cells,
-        value_rule: rule(accuracy.orders.0),
-        check_rule: rule(accuracy.orders.1),
+        value_rule,
+        check_rule,
         evaluations: 0,
         bad: None,
+        points: Directions::with_capacity(n),
+        weights: Vec::with_capacity(n),
+        values: RgbBatch::default(),
     };
     let rects = cells.initial();
     let firsts: Vec<CellSums> = rects.iter().map(|&r| it.sums(r)).collect();
@@ -439,7 +471,8 @@ mod tests {
         let cosine = |w: DVec3| Rgb::new(w.z, 2.0 * w.z, 0.0);
         for axis in [DVec3::Z, spherical_direction(0.7, 0.2), spherical_direction(1.5, 3.0)] {
             for width in [None, Some(0.05)] {
-                let r = integrate_cells(&cosine, &Cells::lobe(axis, width), &FINE).unwrap();
+                let r =
+                    integrate_cells(&pointwise(cosine), &Cells::lobe(axis, width), &FINE).unwrap();
                 assert!((r.value[0] - PI).abs() < 1e-12, "{axis} {width:?}: {r:?}");
                 assert!((r.value[1] - TAU).abs() < 2e-12 && r.value[2] == 0.0, "{r:?}");
                 assert!(r.error < 1e-10 && !r.exhausted, "{r:?}");
@@ -448,7 +481,9 @@ mod tests {
         // Phong n at normal incidence: ∫ cosⁿ⁺¹ θ dω = 2π/(n+2).
         for n in [1.0, 100.0, 1000.0] {
             let g = |w: DVec3| Rgb::splat(w.z.max(0.0).powf(n) * w.z);
-            let r = integrate_cells(&g, &Cells::lobe(DVec3::Z, Some(n.powf(-0.5))), &FINE).unwrap();
+            let r =
+                integrate_cells(&pointwise(g), &Cells::lobe(DVec3::Z, Some(n.powf(-0.5))), &FINE)
+                    .unwrap();
             let exact = TAU / (n + 2.0);
             assert!((r.value[0] / exact - 1.0).abs() < 1e-12, "n = {n}: {r:?}");
             // The error estimate covers the true error, above the rounding of a sum of ~10⁵
@@ -465,7 +500,7 @@ mod tests {
         let wo = spherical_direction(80f64.to_radians(), 0.4);
         let r_axis = reflect_about_normal(wo);
         let g = |w: DVec3| Rgb::splat(r_axis.dot(w).max(0.0).powi(100) * w.z.max(0.0));
-        let cells = integrate_cells(&g, &Cells::lobe(r_axis, Some(0.1)), &FINE).unwrap();
+        let cells = integrate_cells(&pointwise(g), &Cells::lobe(r_axis, Some(0.1)), &FINE).unwrap();
         let engine = super::super::integrate(
             &|w: DVec3| g(w)[0],
             super::super::Domain::UpperHemisphere,
@@ -481,10 +516,11 @@ mod tests {
     #[test]
     fn grid_cells_integrate_the_cosine_and_non_finite_values_are_errors() {
         let grid = IncidentGrid { theta: vec![0.3, 1.0], phi: vec![0.0, 2.0, 4.0] };
-        let r = integrate_cells(&|w: DVec3| Rgb::splat(w.z), &Cells::grid(&grid), &FINE).unwrap();
+        let r = integrate_cells(&pointwise(|w: DVec3| Rgb::splat(w.z)), &Cells::grid(&grid), &FINE)
+            .unwrap();
         assert!((r.value[0] - PI).abs() < 1e-13, "{r:?}");
         let nan = |w: DVec3| if w.z < 0.2 { Rgb::new(0.0, f64::NAN, 0.0) } else { Rgb::ONE };
-        let e = integrate_cells(&nan, &Cells::lobe(DVec3::Z, None), &FINE).unwrap_err();
+        let e = integrate_cells(&pointwise(nan), &Cells::lobe(DVec3::Z, None), &FINE).unwrap_err();
         assert!(e.value.is_nan() && e.direction.z < 0.2);
     }
 }
