@@ -178,7 +178,7 @@ fn builtin_models() -> Vec<Box<dyn Brdf>> {
         brdf::spec::load_model_file(&data("data/models/phong10-table.ron")).unwrap(),
     ];
     // The microfacet models: GGX's kernels (every sampler, masking and Fresnel), and
-    // Beckmann through the default loops.
+    // Beckmann through the default loops (eval_cos_many: its own loop, Λ(wo) once).
     for (d, s) in
         [("GGX", "Vndf"), ("GGX", "VndfSphericalCap"), ("GGX", "Ndf"), ("Beckmann", "Vndf")]
     {

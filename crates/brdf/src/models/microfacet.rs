@@ -4,9 +4,7 @@
 use glam::{DVec2, DVec3};
 use serde::{Deserialize, Serialize};
 
-use crate::batch::{
-    Directions, RgbBatch, SampleBatch, Uniforms, eval_cos_each, eval_each, pdf_each, sample_each,
-};
+use crate::batch::{Directions, RgbBatch, SampleBatch, Uniforms, eval_each, pdf_each, sample_each};
 use crate::geometry::reflect_about_normal;
 use crate::microfacet::ggx_kernel::{GgxDraw, GgxKernel};
 use crate::microfacet::{
@@ -199,6 +197,32 @@ impl Microfacet {
         self.fresnel.eval(wo.dot(h)) * shape
     }
 
+    /// [`Brdf::eval_cos_many`] by [`Microfacet::eval_general`]'s arithmetic (Beckmann), Λ(wo)
+    /// computed once for the batch instead of once per direction (Λ is Beckmann's costliest
+    /// term: an erfc and an exponential): element `i` is bit for bit `eval_cos(wi[i], wo)`.
+    fn eval_cos_general_many(&self, wo: DVec3, wi: &Directions, out: &mut RgbBatch) {
+        out.resize(wi.len());
+        let lambda_o = (wo.z > 0.0).then(|| self.ndf.lambda(wo));
+        for i in 0..wi.len() {
+            let w = wi.get(i);
+            let f = match lambda_o {
+                Some(lambda_o) if w.z > 0.0 => {
+                    let h = (w + wo).normalize();
+                    let d = self.ndf.d(h);
+                    let shape = if d == 0.0 {
+                        0.0
+                    } else {
+                        let g2 = self.masking.g2(self.ndf.lambda(w), lambda_o);
+                        d * g2 / (4.0 * w.z * wo.z)
+                    };
+                    if shape == 0.0 { Rgb::ZERO } else { self.fresnel.eval(wo.dot(h)) * shape }
+                }
+                _ => Rgb::ZERO,
+            };
+            out.set(i, f * w.z.max0());
+        }
+    }
+
     /// [`Brdf::sample`] by the distribution's own sampler, D and Λ (Beckmann).
     #[inline(never)]
     fn sample_general(&self, wo: DVec3, u: DVec2) -> Option<BrdfSample> {
@@ -325,9 +349,9 @@ impl Brdf for Microfacet {
         }
     }
 
-    /// GGX four lanes at a time; Beckmann one call at a time.
+    /// GGX four lanes at a time; Beckmann one direction at a time, its Λ(wo) once.
     fn eval_cos_many(&self, wo: DVec3, wi: &Directions, out: &mut RgbBatch) {
-        let Some((k, _)) = self.ggx() else { return eval_cos_each(self, wo, wi, out) };
+        let Some((k, _)) = self.ggx() else { return self.eval_cos_general_many(wo, wi, out) };
         out.resize(wi.len());
         let wo = V3::splat(wo);
         for i in (0..wi.len()).step_by(LANES) {
