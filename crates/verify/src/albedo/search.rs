@@ -27,9 +27,7 @@
 //!    no finer: a maximum far below the ceiling is located only as finely as its verdict needs.
 //! 4. **Value.** The engine's cross-checked albedo at the best located maximum (and at every
 //!    other located maximum that the best one does not clear) is the result; a direction the
-//!    engine already settled in step 2 is not integrated again. Where the located estimate
-//!    missed 1e-6 of the albedo in its budget (measured data's kinks), the engine has a tenth
-//!    of its budget: its error bound and `converged: false` say what it reached.
+//!    engine already settled in step 2 is not integrated again.
 //!
 //! A gain is found when it covers a scan point: any cone of half-angle 1.6° (isotropic
 //! models: any band of θo 0.5° wide) holds one, and there the estimate's bound makes the
@@ -56,9 +54,6 @@ pub const LOCAL_MAXIMA: usize = 3;
 pub const MAX_ENGINE_SETTLES: usize = 16;
 /// The loosest relative target of the local search's albedos (see [`max_albedo`]).
 const LOCATE_LOOSEST: f64 = 1e-4;
-/// The relative error of a located estimate above which its integrand is taken to have
-/// kinks that the engine does not follow either (see [`max_albedo`], step 4).
-const ROUGH: f64 = 1e-6;
 /// Scan points settled at once (in parallel) by the second estimate.
 const SETTLE_BATCH: usize = 16;
 
@@ -431,19 +426,10 @@ pub fn max_albedo(
         .max_by(|a, b| a.max_channel().total_cmp(&b.max_channel()))
         .ok_or(AlbedoNonFinite { wi: DVec3::Z, wo: DVec3::Z, value: f64::NAN })?;
     // The engine is deterministic: a direction it settled in step 2 is not integrated again.
-    // Where the local search's estimate missed even 1e-6 of the albedo in its budget (kinks
-    // that no cell follows, as in measured data), the engine will not converge either, and
-    // its passes spend many times their budget finishing the panels begun: a tenth of the
-    // budget gives the same error bound (RGL colodur_napoli_4f at θo = 89.991°: ± 9.97e-8 in
-    // 25.8 M evaluations against ± 9.73e-8 in 36.3 M), reported with `converged: false`
-    // like the full budget's.
-    let reduced = IntegrationConfig { max_evaluations: config.max_evaluations / 10, ..*config };
     let by_engine = |a: &Albedo, engine: &mut Vec<Albedo>| {
         let same = |e: &Albedo| e.theta_o == a.theta_o && e.phi_o == a.phi_o;
         if !engine.iter().any(same) {
-            let kinked = !a.converged && a.error_estimate > ROUGH * a.max_channel().abs();
-            let c = if kinked { &reduced } else { config };
-            engine.push(albedo(model, a.theta_o, a.phi_o, c)?);
+            engine.push(albedo(model, a.theta_o, a.phi_o, config)?);
         }
         Ok::<(), AlbedoNonFinite>(())
     };
