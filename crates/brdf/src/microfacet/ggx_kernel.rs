@@ -169,10 +169,16 @@ impl GgxKernel {
         let (zero, two) = (R::splat(0.0), R::splat(2.0));
         let (mh, bo) = self.draw_normal(draw, wo, u0, u1);
         let c = wo.dot(mh);
-        let wi = mh.scale_sub(two * c / mh.dot(mh), wo);
+        let k = two * c / mh.dot(mh);
+        let wi = mh.scale_sub(k, wo);
         let m = wi + wo;
         let pdf = self.density(draw, wo, m, bo);
-        let bi = self.stretched_length(wi);
+        // B(wi) from the stretched wi = k (αx mh_x, αy mh_y, mh_z) − (αx wo_x, αy wo_y, wo_z),
+        // whose products by α do not wait for k (one multiplication less after the division
+        // than stretching wi).
+        let (ax, ay) = (R::splat(self.ax), R::splat(self.ay));
+        let sw = V3::new(k * (ax * mh.x) - ax * wo.x, k * (ay * mh.y) - ay * wo.y, wi.z);
+        let bi = sw.dot(sw).sqrt();
         let ratio = match (draw, masking) {
             (GgxDraw::Normals, Masking::HeightCorrelated) => {
                 (two * wi.z * wo.dot(m)) / (m.z * (wo.z * bi + wi.z * bo))

@@ -9,54 +9,56 @@
 //!   carried to double-double precision). `(TAU * u).sin_cos()` is itself less accurate near
 //!   the zeros, where the rounding of its argument `TAU * u` dominates.
 //!
-//! The polynomials are the Taylor series of sin and cos to degree 17 and 18 (the first omitted
-//! terms, t¹⁹/19! and t²⁰/20!, are below 2⁻⁶² relative on |t| ≤ π/4); the cosine is summed as
-//! `w + ((1 − w) − t²/2) + t⁴ P(t²)` with `w = 1 − t²/2`, which keeps the rounding of the
-//! large first terms exact (the device of Sun's fdlibm `__kernel_cos`).
+//! The polynomials are fdlibm's minimax fits on |t| ≤ π/4 (Sun Microsystems, `k_sin.c` and
+//! `k_cos.c`, as in FreeBSD's libm: sin t = t + t³ (S1 + S2 t² + … + S6 t¹⁰), error below
+//! 2⁻⁵⁸ relative; cos t = 1 − t²/2 + t⁴ (C1 + C2 t² + … + C6 t¹⁰), below 2⁻⁵⁸), evaluated by
+//! Estrin's scheme; the cosine is summed as `w + ((1 − w) − t²/2) + t⁴ P(t²)` with
+//! `w = 1 − t²/2`, which keeps the rounding of the large first terms exact (the device of
+//! FreeBSD's `__kernel_cos`).
 
 use super::Real;
 
-/// (−1)ᵏ/(2k+1)! for k = 1…8: sin t = t + t³ Σ S[k] t²⁽ᵏ⁻¹⁾.
-const S: [f64; 8] = [
-    -1.0 / 6.0,
-    1.0 / 120.0,
-    -1.0 / 5040.0,
-    1.0 / 362_880.0,
-    -1.0 / 39_916_800.0,
-    1.0 / 6_227_020_800.0,
-    -1.0 / 1_307_674_368_000.0,
-    1.0 / 355_687_428_096_000.0,
+/// fdlibm's S1…S6 (`k_sin.c`): sin t = t + t³ Σ S[k] t²ᵏ.
+const S: [f64; 6] = [
+    f64::from_bits(0xBFC5_5555_5555_5549), // −1.66666666666666324348e−01
+    f64::from_bits(0x3F81_1111_1110_F8A6), //  8.33333333332248946124e−03
+    f64::from_bits(0xBF2A_01A0_19C1_61D5), // −1.98412698298579493134e−04
+    f64::from_bits(0x3EC7_1DE3_57B1_FE7D), //  2.75573137070700676789e−06
+    f64::from_bits(0xBE5A_E5E6_8A2B_9CEB), // −2.50507602534068634195e−08
+    f64::from_bits(0x3DE5_D93A_5ACF_D57C), //  1.58969099521155010221e−10
 ];
 
-/// (−1)ᵏ/(2k)! for k = 2…9: cos t = 1 − t²/2 + t⁴ Σ C[k] t²⁽ᵏ⁻²⁾.
-const C: [f64; 8] = [
-    1.0 / 24.0,
-    -1.0 / 720.0,
-    1.0 / 40_320.0,
-    -1.0 / 3_628_800.0,
-    1.0 / 479_001_600.0,
-    -1.0 / 87_178_291_200.0,
-    1.0 / 20_922_789_888_000.0,
-    -1.0 / 6_402_373_705_728_000.0,
+/// fdlibm's C1…C6 (`k_cos.c`): cos t = 1 − t²/2 + t⁴ Σ C[k] t²ᵏ.
+const C: [f64; 6] = [
+    f64::from_bits(0x3FA5_5555_5555_554C), //  4.16666666666666019037e−02
+    f64::from_bits(0xBF56_C16C_16C1_5177), // −1.38888888888741095749e−03
+    f64::from_bits(0x3EFA_01A0_19CB_1590), //  2.48015872894767294178e−05
+    f64::from_bits(0xBE92_7E4F_809C_52AD), // −2.75573143513906633035e−07
+    f64::from_bits(0x3E21_EE9E_BDB4_B1C4), //  2.08757232129817482790e−09
+    f64::from_bits(0xBDA8_FAE9_BE88_38D4), // −1.13596475577881948265e−11
 ];
 
+/// c[0] + c[1] z + … + c[5] z⁵ by Estrin's scheme: three pairs, then z² and z⁴ — a chain
+/// of three multiply–adds where Horner's rule has five, which puts the sine and cosine on the
+/// critical path of a draw for less time. The accuracy stated above was measured with this
+/// scheme (the terms it sums are below t²/6 of the result).
 #[inline(always)]
-fn horner<R: Real>(z: R, c: &[f64; 8]) -> R {
-    let mut p = R::splat(c[7]);
-    for &k in c[..7].iter().rev() {
-        p = p * z + R::splat(k);
-    }
-    p
+fn estrin<R: Real>(z: R, c: &[f64; 6]) -> R {
+    let k = |i: usize| R::splat(c[i]);
+    let z2 = z * z;
+    let z4 = z2 * z2;
+    let (a0, a1, a2) = (k(0) + k(1) * z, k(2) + k(3) * z, k(4) + k(5) * z);
+    (a0 + a1 * z2) + a2 * z4
 }
 
 /// (sin t, cos t) for |t| ≤ π/4 (see the module documentation for the accuracy).
 #[inline(always)]
 pub fn sin_cos_kernel<R: Real>(t: R) -> (R, R) {
     let z = t * t;
-    let sin = t + (t * z) * horner(z, &S);
+    let sin = t + (t * z) * estrin(z, &S);
     let hz = R::splat(0.5) * z;
     let w = R::splat(1.0) - hz;
-    let cos = w + (((R::splat(1.0) - w) - hz) + (z * z) * horner(z, &C));
+    let cos = w + (((R::splat(1.0) - w) - hz) + (z * z) * estrin(z, &C));
     (sin, cos)
 }
 
