@@ -18,6 +18,7 @@
 
 use glam::{DVec2, DVec3};
 
+use crate::simd::{LANES, V3, f64x4, load, mask_lanes, store};
 use crate::{Brdf, BrdfSample, Rgb};
 
 /// Directions (or any 3-vectors) as three component arrays of equal length.
@@ -339,5 +340,58 @@ pub fn sample_each<M: Brdf + ?Sized>(m: &M, wo: DVec3, u: &Uniforms, out: &mut S
     out.resize(u.len());
     for i in 0..u.len() {
         out.set(i, m.sample(wo, u.get(i)));
+    }
+}
+
+/// [`Brdf::sample_many`] four lanes at a time through a model's draw kernel: `draw(u0, u1)`
+/// gives four draws (wi, pdf, weight, valid) for lanes of `u`, and each is stored as the
+/// scalar call returns it (zero where not valid). The lanes past the end of `u` draw from
+/// `u = (0.5, 0.5)` and are dropped.
+#[inline(always)]
+pub(crate) fn sample_by_lanes(
+    u: &Uniforms,
+    out: &mut SampleBatch,
+    mut draw: impl FnMut(f64x4, f64x4) -> (V3<f64x4>, f64x4, [f64x4; 3], f64x4),
+) {
+    let n = u.len();
+    out.resize(n);
+    for i in (0..n).step_by(LANES) {
+        let (wi, pdf, weight, valid) = draw(load(&u.u0, i, 0.5), load(&u.u1, i, 0.5));
+        let keep = |v: f64x4| valid.select(v, f64x4::splat(0.0));
+        store(&mut out.wi.x, i, keep(wi.x));
+        store(&mut out.wi.y, i, keep(wi.y));
+        store(&mut out.wi.z, i, keep(wi.z));
+        store(&mut out.pdf, i, keep(pdf));
+        store(&mut out.weight.r, i, keep(weight[0]));
+        store(&mut out.weight.g, i, keep(weight[1]));
+        store(&mut out.weight.b, i, keep(weight[2]));
+        let lanes = mask_lanes(valid);
+        let end = (i + LANES).min(n);
+        out.valid[i..end].copy_from_slice(&lanes[..end - i]);
+    }
+}
+
+/// [`Brdf::pdf_many`] four lanes at a time through a model's density kernel `pdf(wi)`.
+#[inline(always)]
+pub(crate) fn pdf_by_lanes(wi: &Directions, out: &mut Vec<f64>, pdf: impl Fn(V3<f64x4>) -> f64x4) {
+    out.resize(wi.len(), 0.0);
+    for i in (0..wi.len()).step_by(LANES) {
+        store(out, i, pdf(V3::load(wi, i, 0.0)));
+    }
+}
+
+/// [`Brdf::eval_many`] four lanes at a time through a model's value kernel `eval(wi)`.
+#[inline(always)]
+pub(crate) fn eval_by_lanes(
+    wi: &Directions,
+    out: &mut RgbBatch,
+    eval: impl Fn(V3<f64x4>) -> [f64x4; 3],
+) {
+    out.resize(wi.len());
+    for i in (0..wi.len()).step_by(LANES) {
+        let [r, g, b] = eval(V3::load(wi, i, 0.0));
+        store(&mut out.r, i, r);
+        store(&mut out.g, i, g);
+        store(&mut out.b, i, b);
     }
 }

@@ -5,10 +5,14 @@ use std::f64::consts::{FRAC_PI_2, PI};
 
 use glam::{DVec2, DVec3};
 
-use super::half_vector::{DiffuseMixture, half_vector, incident_pdf};
+use super::half_vector::DiffuseMixture;
+use crate::batch::{
+    Directions, RgbBatch, SampleBatch, Uniforms, eval_by_lanes, pdf_by_lanes, sample_by_lanes,
+};
 use crate::error::{BrdfError, check_colour, check_non_negative, check_unit_colour};
 use crate::geometry::reflect_about_normal;
 use crate::simd::trig::sin_cos_turns;
+use crate::simd::{Real, V3};
 use crate::{Brdf, BrdfSample, LobeHint, Rgb};
 
 /// The Ashikhmin–Shirley BRDF (Ashikhmin & Shirley, "An Anisotropic Phong BRDF Model", JGT
@@ -83,69 +87,115 @@ impl AshikhminShirley {
     }
 
     /// h_zᵉ for the unit half vector h, with e = (nu h_x² + nv h_y²)/(h_x² + h_y²) (any e
-    /// gives 1 at h = n).
-    fn half_vector_power(&self, h: DVec3) -> f64 {
+    /// gives 1 at h = n; 0 for h_z ≤ 0), every lane; the power is `f64::powf` lane by lane.
+    #[inline(always)]
+    fn half_vector_power<R: Real>(&self, h: V3<R>) -> R {
+        let zero = R::splat(0.0);
         let s2 = h.x * h.x + h.y * h.y;
-        if s2 == 0.0 {
-            return 1.0;
-        }
-        if h.z <= 0.0 {
-            return 0.0;
-        }
-        let e = (self.nu * h.x * h.x + self.nv * h.y * h.y) / s2;
-        h.z.powf(e)
+        let e = (R::splat(self.nu) * h.x * h.x + R::splat(self.nv) * h.y * h.y) / s2;
+        let p = h.z.map2(e, f64::powf);
+        R::select(s2.eq(zero), R::splat(1.0), R::select(h.z.le(zero), zero, p))
     }
 
-    /// The density of the half-vector draw at the unit half vector h.
-    fn half_vector_pdf(&self, h: DVec3) -> f64 {
-        4.0 * self.specular_scale * self.half_vector_power(h)
+    /// The density of the half-vector draw at the unit half vector h, every lane.
+    #[cfg(test)]
+    fn half_vector_pdf<R: Real>(&self, h: V3<R>) -> R {
+        R::splat(4.0 * self.specular_scale) * self.half_vector_power(h)
     }
 
-    /// The paper's half-vector draw (local frame).
-    fn sample_half_vector(&self, u: DVec2) -> DVec3 {
+    /// The paper's half-vector draw (local frame), every lane; ln(1 − u₀) and the expm1 of
+    /// cos θ are `f64::ln_1p` and `f64::exp_m1` lane by lane.
+    #[inline(always)]
+    fn sample_half_vector<R: Real>(&self, u0: R, u1: R) -> V3<R> {
+        let (zero, one, three) = (R::splat(0.0), R::splat(1.0), R::splat(3.0));
         // Quadrant q of u₁, and the position t ∈ [0, 1) inside it (mirrored in quadrants 1
         // and 3 so that φ is continuous in u₁).
-        let v = 4.0 * u.y;
-        let q = (v.floor() as i32).clamp(0, 3);
-        let t = v - f64::from(q);
-        let t = if q % 2 == 1 { 1.0 - t } else { t };
+        let v = R::splat(4.0) * u1;
+        let q = v.floor();
+        let q = R::select(q.lt(zero), zero, R::select(q.gt(three), three, q));
+        let (q1, q2, q3) = (q.eq(one), q.eq(R::splat(2.0)), q.eq(three));
+        let t = v - q;
+        let t = R::select(R::or(q1, q3), one - t, t);
         // tan φ' = aspect · tan(πt/2), φ' ∈ [0, π/2].
-        let (s, c) = sin_cos_turns(0.25 * t);
-        let (x, y) = (c, self.aspect * s);
+        let (s, c) = sin_cos_turns(R::splat(0.25) * t);
+        let (x, y) = (c, R::splat(self.aspect) * s);
         let norm = (x * x + y * y).sqrt();
         let (cos_p, sin_p) = (x / norm, y / norm);
-        let (cos_phi, sin_phi) = match q {
-            0 => (cos_p, sin_p),
-            1 => (-cos_p, sin_p),
-            2 => (-cos_p, -sin_p),
-            _ => (cos_p, -sin_p),
-        };
-        let e = self.nu * cos_phi * cos_phi + self.nv * sin_phi * sin_phi;
+        // Quadrant 1 negates the cosine, 3 the sine, 2 both.
+        let cos_phi = R::select(R::or(q1, q2), -cos_p, cos_p);
+        let sin_phi = R::select(R::or(q2, q3), -sin_p, sin_p);
+        let e = R::splat(self.nu) * cos_phi * cos_phi + R::splat(self.nv) * sin_phi * sin_phi;
         // cos θ = (1 − u₀)^{1/(e+1)}, computed as in `PhongLobe` to keep sin θ accurate.
-        let m = ((-u.x).ln_1p() / (e + 1.0)).exp_m1();
-        let cos_theta = 1.0 + m;
-        let sin_theta = (-m * (2.0 + m)).max(0.0).sqrt();
-        DVec3::new(sin_theta * cos_phi, sin_theta * sin_phi, cos_theta)
+        let m = ((-u0).map(f64::ln_1p) / (e + one)).map(f64::exp_m1);
+        let cos_theta = one + m;
+        let sin_theta = (-m * (R::splat(2.0) + m)).max0().sqrt();
+        V3::new(sin_theta * cos_phi, sin_theta * sin_phi, cos_theta)
     }
 
-    fn schlick(&self, c: f64) -> Rgb {
-        let m = (1.0 - c).clamp(0.0, 1.0);
+    /// Schlick's F(c) = Rs + (1 − Rs)(1 − c)⁵ per channel, every lane.
+    #[inline(always)]
+    fn schlick<R: Real>(&self, c: R) -> [R; 3] {
+        let (zero, one) = (R::splat(0.0), R::splat(1.0));
+        let m = one - c;
+        let m = R::select(m.lt(zero), zero, R::select(m.gt(one), one, m));
         let m5 = m * m * m * m * m;
-        self.rs + (Rgb::ONE - self.rs) * m5
+        [0, 1, 2].map(|k| R::splat(self.rs.0[k]) + R::splat(1.0 - self.rs.0[k]) * m5)
     }
 
     /// f and the density of wi drawn through the half vector, computed together (one power
-    /// h_zᵉ serves both).
-    fn eval_and_lobe_pdf(&self, wi: DVec3, wo: DVec3) -> (Rgb, f64) {
-        let Some((h, kh)) = half_vector(wi, wo) else { return (Rgb::ZERO, 0.0) };
+    /// h_zᵉ serves both), every lane, for wi and wo above the horizon (0 where wi = −wo).
+    #[inline(always)]
+    fn eval_and_lobe_pdf<R: Real>(&self, wi: V3<R>, wo: V3<R>) -> ([R; 3], R) {
+        let (zero, one) = (R::splat(0.0), R::splat(1.0));
+        // The half vector and cos θd = ‖wi + wo‖/2 (see `half_vector::half_vector`).
+        let big_h = wi + wo;
+        let len = big_h.dot(big_h).sqrt();
+        let h = V3::new(big_h.x / len, big_h.y / len, big_h.z / len);
+        let kh = R::splat(0.5) * len;
         let power = self.half_vector_power(h);
-        let specular = self.schlick(kh) * (self.specular_scale * power / (kh * wi.z.max(wo.z)));
-        let pow5 = |c: f64| {
-            let m = 1.0 - 0.5 * c;
-            1.0 - m * m * m * m * m
+        let cos_max = R::select(wi.z.lt(wo.z), wo.z, wi.z);
+        let lobe = R::splat(self.specular_scale) * power / (kh * cos_max);
+        let pow5 = |c: R| {
+            let m = one - R::splat(0.5) * c;
+            one - m * m * m * m * m
         };
-        let f = specular + self.diffuse_scale * (pow5(wi.z) * pow5(wo.z));
-        (f, incident_pdf(4.0 * self.specular_scale * power, kh))
+        let coupled = pow5(wi.z) * pow5(wo.z);
+        let fresnel = self.schlick(kh);
+        let f = [0, 1, 2].map(|k| fresnel[k] * lobe + R::splat(self.diffuse_scale.0[k]) * coupled);
+        // The density of wi, p_h / (4 k·h).
+        let pdf = R::splat(4.0 * self.specular_scale) * power / (R::splat(4.0) * kh);
+        let some = len.gt(zero);
+        (f.map(|f| R::select(some, f, zero)), R::select(some, pdf, zero))
+    }
+
+    /// A draw for `wo`, every lane: (wi, pdf, weight, valid), as [`Brdf::sample`] makes it.
+    #[inline(always)]
+    fn sample_lanes<R: Real>(&self, wo: V3<R>, u0: R, u1: R) -> (V3<R>, R, [R; 3], R::Mask) {
+        let zero = R::splat(0.0);
+        let (wi, drawn) =
+            self.mixture.draw_incident_lanes(wo, u0, u1, |a, b| self.sample_half_vector(a, b));
+        let (f, lobe_pdf) = self.eval_and_lobe_pdf(wi, wo);
+        let pdf = self.mixture.pdf_lanes(wi.z, lobe_pdf);
+        let valid = R::and(
+            R::and(wo.z.gt(zero), drawn),
+            R::and(pdf.gt(zero), pdf.lt(R::splat(f64::INFINITY))),
+        );
+        (wi, pdf, f.map(|f| (f * wi.z) / pdf), valid)
+    }
+
+    /// [`Brdf::eval`], every lane.
+    #[inline(always)]
+    fn eval_lanes<R: Real>(&self, wi: V3<R>, wo: V3<R>) -> [R; 3] {
+        let below = super::half_vector::below_horizon(wi, wo);
+        self.eval_and_lobe_pdf(wi, wo).0.map(|f| R::select(below, R::splat(0.0), f))
+    }
+
+    /// [`Brdf::pdf`], every lane.
+    #[inline(always)]
+    fn pdf_lanes<R: Real>(&self, wi: V3<R>, wo: V3<R>) -> R {
+        let below = super::half_vector::below_horizon(wi, wo);
+        let p = self.mixture.pdf_lanes(wi.z, self.eval_and_lobe_pdf(wi, wo).1);
+        R::select(below, R::splat(0.0), p)
     }
 }
 
@@ -161,30 +211,34 @@ impl Brdf for AshikhminShirley {
     }
 
     fn eval(&self, wi: DVec3, wo: DVec3) -> Rgb {
-        if wi.z <= 0.0 || wo.z <= 0.0 {
-            return Rgb::ZERO;
-        }
-        self.eval_and_lobe_pdf(wi, wo).0
+        Rgb(self.eval_lanes(V3::of(wi), V3::of(wo)))
     }
 
     fn sample(&self, wo: DVec3, u: DVec2) -> Option<BrdfSample> {
-        if wo.z <= 0.0 {
-            return None;
-        }
-        let wi = self.mixture.draw_incident(wo, u, |u| self.sample_half_vector(u))?;
-        let (f, lobe_pdf) = self.eval_and_lobe_pdf(wi, wo);
-        BrdfSample::from_eval(wi, self.mixture.pdf(wi, lobe_pdf), f * wi.z)
+        let (wi, pdf, weight, valid) = self.sample_lanes(V3::of(wo), u.x, u.y);
+        valid.then(|| BrdfSample { wi: wi.vec(), pdf, weight: Rgb(weight) })
     }
 
     fn pdf(&self, wi: DVec3, wo: DVec3) -> f64 {
-        if wi.z <= 0.0 || wo.z <= 0.0 {
-            return 0.0;
-        }
-        let lobe = match half_vector(wi, wo) {
-            Some((h, kh)) => incident_pdf(self.half_vector_pdf(h), kh),
-            None => 0.0,
-        };
-        self.mixture.pdf(wi, lobe)
+        self.pdf_lanes(V3::of(wi), V3::of(wo))
+    }
+
+    /// Four lanes at a time (the kernel of the scalar call).
+    fn eval_many(&self, wo: DVec3, wi: &Directions, out: &mut RgbBatch) {
+        let wo = V3::splat(wo);
+        eval_by_lanes(wi, out, |wi| self.eval_lanes(wi, wo));
+    }
+
+    /// Four lanes at a time.
+    fn pdf_many(&self, wo: DVec3, wi: &Directions, out: &mut Vec<f64>) {
+        let wo = V3::splat(wo);
+        pdf_by_lanes(wi, out, |wi| self.pdf_lanes(wi, wo));
+    }
+
+    /// Four lanes at a time.
+    fn sample_many(&self, wo: DVec3, u: &Uniforms, out: &mut SampleBatch) {
+        let wo = V3::splat(wo);
+        sample_by_lanes(u, out, |u0, u1| self.sample_lanes(wo, u0, u1));
     }
 
     fn lobe(&self, wo: DVec3) -> Option<LobeHint> {
@@ -223,7 +277,7 @@ mod tests {
             let t = (i as f64 + 0.5) / nt as f64 * FRAC_PI_2;
             for j in 0..np {
                 let p = (j as f64 + 0.5) / np as f64 * TAU;
-                sum += m.half_vector_pdf(spherical_direction(t, p)) * t.sin();
+                sum += m.half_vector_pdf(V3::of(spherical_direction(t, p))) * t.sin();
             }
         }
         sum *= FRAC_PI_2 / nt as f64 * TAU / np as f64;
@@ -231,7 +285,7 @@ mod tests {
         // The azimuth warp is monotonic over [0, 1): the draws go round once.
         let mut last = -1.0;
         for i in 0..400 {
-            let h = m.sample_half_vector(DVec2::new(0.5, i as f64 / 400.0));
+            let h = m.sample_half_vector(0.5, i as f64 / 400.0).vec();
             let phi = crate::geometry::azimuth(h);
             assert!(phi >= last - 1e-12, "{i}: {phi} after {last}");
             last = phi;

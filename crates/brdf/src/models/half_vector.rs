@@ -8,9 +8,10 @@
 //! eq. 14). The map wi ↔ h is one to one on the half vectors with wo·h > 0, so the density is
 //! exact; draws whose wi falls below the horizon fail, and the pdf is 0 there.
 
-use glam::{DVec2, DVec3};
+use glam::DVec3;
 
-use crate::warp::{cosine_hemisphere_pdf, sample_cosine_hemisphere, sample_discrete};
+use crate::simd::{Real, V3};
+use crate::warp::{ONE_MINUS_EPSILON, cosine_hemisphere};
 
 /// The unit half vector h = (wi + wo)/‖wi + wo‖ and cos θd = wi·h = wo·h = ‖wi + wo‖/2, or
 /// `None` when wi = −wo. Computing cos θd from the length keeps it positive and symmetric in
@@ -41,6 +42,14 @@ pub(crate) fn incident_pdf(h_pdf: f64, wo_dot_h: f64) -> f64 {
     if wo_dot_h > 0.0 { h_pdf / (4.0 * wo_dot_h) } else { 0.0 }
 }
 
+/// Where wi or wo is at or below the horizon, every lane (not where a coordinate is NaN, so
+/// that a NaN direction gives a NaN value, as a scalar `if wi.z <= 0.0` test lets it).
+#[inline(always)]
+pub(crate) fn below_horizon<R: Real>(wi: V3<R>, wo: V3<R>) -> R::Mask {
+    let zero = R::splat(0.0);
+    R::or(wi.z.le(zero), wo.z.le(zero))
+}
+
 /// A diffuse part sampled with density cos θi/π, mixed with a lobe: the diffuse part is chosen
 /// with probability `p_diffuse`, fixed by the model's parameters (so that the density of the
 /// mixture, `p_diffuse cos θi/π + (1 − p_diffuse) pdf_lobe`, is known exactly). The choice only
@@ -48,14 +57,6 @@ pub(crate) fn incident_pdf(h_pdf: f64, wo_dot_h: f64) -> f64 {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct DiffuseMixture {
     p_diffuse: f64,
-}
-
-/// What [`DiffuseMixture::draw`] chose, with the uniform numbers left for the chosen part.
-enum Part {
-    /// The cosine-weighted diffuse part, already drawn.
-    Diffuse(DVec3),
-    /// The lobe, to be drawn from these numbers.
-    Lobe(DVec2),
 }
 
 impl DiffuseMixture {
@@ -73,38 +74,66 @@ impl DiffuseMixture {
         self.p_diffuse
     }
 
-    /// Chooses a part from `u.x` and reuses what is left of it ([`sample_discrete`]).
-    fn draw(&self, u: DVec2) -> Part {
-        let weights = [self.p_diffuse, 1.0 - self.p_diffuse];
-        match sample_discrete(&weights, u.x) {
-            Some(d) if d.index == 0 => {
-                Part::Diffuse(sample_cosine_hemisphere(DVec2::new(d.remapped, u.y)))
-            }
-            Some(d) => Part::Lobe(DVec2::new(d.remapped, u.y)),
-            None => Part::Lobe(u),
-        }
-    }
-
-    /// An incident direction for `wo` (`wo_z > 0`) from the mixture: the diffuse part's, or
-    /// the reflection of `wo` through the half vector `half_vector` draws from the numbers
-    /// left; `None` when it falls below the horizon (the draw fails, as the pdf, which counts
-    /// only wi above it, says).
-    pub(crate) fn draw_incident(
-        &self,
-        wo: DVec3,
-        u: DVec2,
-        half_vector: impl FnOnce(DVec2) -> DVec3,
-    ) -> Option<DVec3> {
-        let wi = match self.draw(u) {
-            Part::Diffuse(wi) => wi,
-            Part::Lobe(u) => reflect_through(wo, half_vector(u))?,
+    /// Whether `u0` chooses the diffuse part, and what is left of it, every lane: pbrt-v4's
+    /// `SampleDiscrete` over the weights (p, 1 − p) ([`crate::warp::sample_discrete`], whose
+    /// arithmetic this is, written out for two weights: the diffuse part when p > 0 and
+    /// u·W < p, or the lobe's weight is 0; remapped (u·W)/p or (u·W − p)/(1 − p), clamped
+    /// to [0, 1)). W = p + (1 − p) is positive for every p ∈ [0, 1] that [`DiffuseMixture::new`]
+    /// makes, so the choice never fails.
+    #[inline(always)]
+    pub(crate) fn choose<R: Real>(&self, u0: R) -> (R::Mask, R) {
+        let (zero, top) = (R::splat(0.0), R::splat(ONE_MINUS_EPSILON));
+        let (p, q) = (self.p_diffuse, 1.0 - self.p_diffuse);
+        let clamp = |x: R| R::select(x.lt(zero), zero, R::select(x.gt(top), top, x));
+        let target = clamp(u0) * R::splat(p + q);
+        let (p4, q4) = (R::splat(p), R::splat(q));
+        let diffuse = match (p > 0.0, q > 0.0) {
+            (true, true) => target.lt(p4),
+            (diffuse, _) => R::mask(diffuse),
         };
-        (wi.z > 0.0).then_some(wi)
+        let remapped = R::select(diffuse, target / p4, (target - p4) / q4);
+        (diffuse, clamp(remapped))
     }
 
-    /// The density of the mixture at `wi`, given the lobe's density there.
-    pub(crate) fn pdf(&self, wi: DVec3, lobe_pdf: f64) -> f64 {
-        self.p_diffuse * cosine_hemisphere_pdf(wi) + (1.0 - self.p_diffuse) * lobe_pdf
+    /// An incident direction for `wo` (`wo_z > 0`) from the mixture, every lane: the diffuse
+    /// part's, or the reflection of `wo` through the half vector `half_vector` draws from the
+    /// numbers left, and whether the draw holds (the half vector faces `wo`, and wi is above
+    /// the horizon: a draw below it fails, as the pdf, which counts only wi above it, says).
+    #[inline(always)]
+    pub(crate) fn draw_incident_lanes<R: Real>(
+        &self,
+        wo: V3<R>,
+        u0: R,
+        u1: R,
+        half_vector: impl FnOnce(R, R) -> V3<R>,
+    ) -> (V3<R>, R::Mask) {
+        let zero = R::splat(0.0);
+        let (diffuse, remapped) = self.choose(u0);
+        // Each part only where some lane chose it (a scalar call draws one); the lanes that
+        // did not choose a part never see its values.
+        let (x, y, z) =
+            if R::any(diffuse) { cosine_hemisphere(remapped, u1) } else { (zero, zero, zero) };
+        let (wl, d) = if R::all(diffuse) {
+            (V3::new(zero, zero, zero), zero)
+        } else {
+            let h = half_vector(remapped, u1);
+            let d = wo.dot(h);
+            (h.scale_sub(R::splat(2.0) * d, wo), d)
+        };
+        let wi = V3::new(
+            R::select(diffuse, x, wl.x),
+            R::select(diffuse, y, wl.y),
+            R::select(diffuse, z, wl.z),
+        );
+        (wi, R::and(R::or(diffuse, d.gt(zero)), wi.z.gt(zero)))
+    }
+
+    /// The density of the mixture at `wi`, given the lobe's density there, every lane (of
+    /// `wi_z`, the cosine that the diffuse part's density cos θi/π takes).
+    #[inline(always)]
+    pub(crate) fn pdf_lanes<R: Real>(&self, wi_z: R, lobe_pdf: R) -> R {
+        let cosine = wi_z.max0() * R::splat(std::f64::consts::FRAC_1_PI);
+        R::splat(self.p_diffuse) * cosine + R::splat(1.0 - self.p_diffuse) * lobe_pdf
     }
 }
 
@@ -147,9 +176,15 @@ mod tests {
     fn mixture_probabilities() {
         assert_eq!(DiffuseMixture::new(1.0, 3.0).p_diffuse(), 0.25);
         assert_eq!(DiffuseMixture::new(0.0, 0.0).p_diffuse(), 0.0);
-        let m = DiffuseMixture::new(0.0, 1.0);
-        assert!(matches!(m.draw(DVec2::new(0.0, 0.5)), Part::Lobe(_)));
-        let m = DiffuseMixture::new(1.0, 0.0);
-        assert!(matches!(m.draw(DVec2::new(0.99, 0.5)), Part::Diffuse(_)));
+        // A lobe-only mixture never chooses the diffuse part, a diffuse-only one always.
+        assert!(!DiffuseMixture::new(0.0, 1.0).choose(0.0_f64).0);
+        assert!(DiffuseMixture::new(1.0, 0.0).choose(0.99_f64).0);
+        // The choice and the number left are sample_discrete's over (p, 1 − p).
+        let m = DiffuseMixture::new(1.0, 3.0);
+        for i in 0..1000 {
+            let u = (i as f64 + 0.5) / 1000.0;
+            let d = crate::warp::sample_discrete(&[0.25, 0.75], u).unwrap();
+            assert_eq!(m.choose(u), (d.index == 0, d.remapped), "{u}");
+        }
     }
 }

@@ -63,6 +63,12 @@ pub trait Real:
     fn eq(self, o: Self) -> Self::Mask;
     /// The sign bit is set (negative numbers, −0, negative NaNs).
     fn sign_negative(self) -> Self::Mask;
+    /// A mask that holds (`true`) or does not in every lane.
+    fn mask(b: bool) -> Self::Mask;
+    /// The mask holds in some lane.
+    fn any(m: Self::Mask) -> bool;
+    /// The mask holds in every lane.
+    fn all(m: Self::Mask) -> bool;
     /// Both masks.
     fn and(a: Self::Mask, b: Self::Mask) -> Self::Mask;
     /// Either mask.
@@ -85,6 +91,8 @@ pub trait Real:
     /// `f` applied to each lane (for the few functions without a kernel: the result is the
     /// scalar function's, lane by lane).
     fn map(self, f: impl Fn(f64) -> f64) -> Self;
+    /// `f` applied to each pair of lanes of `self` and `o` (as [`Real::map`], for `powf`).
+    fn map2(self, o: Self, f: impl Fn(f64, f64) -> f64) -> Self;
     /// `x` where `x > 0`, else 0 (NaN gives 0, as `f64::max(x, 0.0)` does).
     #[inline(always)]
     fn max0(self) -> Self {
@@ -135,6 +143,18 @@ impl Real for f64 {
         self.is_sign_negative()
     }
     #[inline(always)]
+    fn mask(b: bool) -> bool {
+        b
+    }
+    #[inline(always)]
+    fn any(m: bool) -> bool {
+        m
+    }
+    #[inline(always)]
+    fn all(m: bool) -> bool {
+        m
+    }
+    #[inline(always)]
     fn and(a: bool, b: bool) -> bool {
         a & b
     }
@@ -149,6 +169,10 @@ impl Real for f64 {
     #[inline(always)]
     fn map(self, f: impl Fn(f64) -> f64) -> Self {
         f(self)
+    }
+    #[inline(always)]
+    fn map2(self, o: Self, f: impl Fn(f64, f64) -> f64) -> Self {
+        f(self, o)
     }
     #[inline(always)]
     fn pow2i(k: Self) -> Self {
@@ -207,6 +231,18 @@ impl Real for f64x4 {
         self.is_sign_negative()
     }
     #[inline(always)]
+    fn mask(b: bool) -> f64x4 {
+        f64x4::splat(f64::from_bits(if b { u64::MAX } else { 0 }))
+    }
+    #[inline(always)]
+    fn any(m: f64x4) -> bool {
+        m.to_bitmask() != 0
+    }
+    #[inline(always)]
+    fn all(m: f64x4) -> bool {
+        m.to_bitmask() == 0b1111
+    }
+    #[inline(always)]
     fn and(a: f64x4, b: f64x4) -> f64x4 {
         a & b
     }
@@ -221,6 +257,11 @@ impl Real for f64x4 {
     #[inline(always)]
     fn map(self, f: impl Fn(f64) -> f64) -> Self {
         f64x4::new(self.to_array().map(f))
+    }
+    #[inline(always)]
+    fn map2(self, o: Self, f: impl Fn(f64, f64) -> f64) -> Self {
+        let (a, b) = (self.to_array(), o.to_array());
+        f64x4::new([f(a[0], b[0]), f(a[1], b[1]), f(a[2], b[2]), f(a[3], b[3])])
     }
     #[inline(always)]
     fn pow2i(k: Self) -> Self {
