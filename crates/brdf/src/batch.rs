@@ -18,7 +18,7 @@
 
 use glam::{DVec2, DVec3};
 
-use crate::simd::{LANES, V3, f64x4, load, mask_lanes, store};
+use crate::simd::{LANES, V3, f64x4, load, store, store_mask};
 use crate::{Brdf, BrdfSample, Rgb};
 
 /// Directions (or any 3-vectors) as three component arrays of equal length.
@@ -365,9 +365,7 @@ pub(crate) fn sample_by_lanes(
         store(&mut out.weight.r, i, keep(weight[0]));
         store(&mut out.weight.g, i, keep(weight[1]));
         store(&mut out.weight.b, i, keep(weight[2]));
-        let lanes = mask_lanes(valid);
-        let end = (i + LANES).min(n);
-        out.valid[i..end].copy_from_slice(&lanes[..end - i]);
+        store_mask(&mut out.valid, i, valid);
     }
 }
 

@@ -6,7 +6,7 @@ use glam::{DVec2, DVec3};
 
 use crate::batch::{Directions, RgbBatch, SampleBatch, Uniforms};
 use crate::error::{BrdfError, check_colour};
-use crate::simd::{LANES, Real, f64x4, load, mask_lanes, store};
+use crate::simd::{LANES, Real, f64x4, load, store, store_mask};
 use crate::warp::{cosine_hemisphere, cosine_hemisphere_pdf, sample_cosine_hemisphere};
 use crate::{Brdf, BrdfSample, Rgb};
 
@@ -116,9 +116,7 @@ impl Brdf for Lambertian {
             store(&mut out.weight.r, i, keep(f64x4::splat(ar)));
             store(&mut out.weight.g, i, keep(f64x4::splat(ag)));
             store(&mut out.weight.b, i, keep(f64x4::splat(ab)));
-            let lanes = mask_lanes(ok);
-            let end = (i + LANES).min(n);
-            out.valid[i..end].copy_from_slice(&lanes[..end - i]);
+            store_mask(&mut out.valid, i, ok);
         }
     }
 }

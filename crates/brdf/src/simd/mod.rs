@@ -373,6 +373,20 @@ pub fn store(s: &mut [f64], i: usize, v: f64x4) {
     }
 }
 
+/// Stores the lanes of the mask `m` as booleans into `s[i..]`, as many as fit: four at once
+/// where they all fit (a copy of variable length is a call to `memmove` per four lanes).
+#[inline(always)]
+pub fn store_mask(s: &mut [bool], i: usize, m: f64x4) {
+    let a = mask_lanes(m);
+    match s.get_mut(i..i + LANES) {
+        Some(c) => c.copy_from_slice(&a),
+        None => {
+            let n = s.len() - i;
+            s[i..].copy_from_slice(&a[..n]);
+        }
+    }
+}
+
 /// The lanes of a mask as booleans.
 #[inline(always)]
 pub fn mask_lanes(m: f64x4) -> [bool; LANES] {
