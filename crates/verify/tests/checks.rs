@@ -198,6 +198,20 @@ fn pdf_normalization_detects_the_shift_it_states_on_the_integral_it_needs() {
     assert!(r.summary.contains("of the draws failed"), "{}", r.summary);
 }
 
+/// A maximum albedo far below the ceiling is integrated only to a thousandth of its distance
+/// from it, and its error bound still bounds: Phong n = 100 with C = (n+1)/(2π) has its
+/// largest albedo at θo = 0, (n+1)/(n+2) in closed form (the lobe about the normal), 0.0098
+/// below 1.
+#[test]
+fn a_maximum_far_below_the_ceiling_is_as_accurate_as_its_bound_says() {
+    let r = assert_passes(&phong(100.0, PhongNormalization::Lobe), CheckName::EnergyConservation);
+    let Figures::Energy(f) = &r.figures else { panic!() };
+    let exact = 101.0 / 102.0;
+    assert!((f.max_albedo - exact).abs() <= f.error_estimate, "{}: {exact}", r.summary);
+    assert!(f.error_estimate <= 1e-3 * (1.0 - exact), "{}", r.summary);
+    assert!(f.argmax_theta_o_deg < 1.0, "{}", r.summary);
+}
+
 #[test]
 fn sampling_fails_on_a_two_percent_pdf_and_a_mismatched_sampler() {
     let r = assert_fails(&PdfShapeOff, CheckName::Sampling);

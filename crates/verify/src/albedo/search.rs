@@ -27,7 +27,10 @@
 //!    no finer: a maximum far below the ceiling is located only as finely as its verdict needs.
 //! 4. **Value.** The engine's cross-checked albedo at the best located maximum (and at every
 //!    other located maximum that the best one does not clear) is the result; a direction the
-//!    engine already settled in step 2 is not integrated again.
+//!    engine already settled in step 2 is not integrated again. Its target is a thousandth of
+//!    the maximum's relative distance below the ceiling (at most [`VALUE_LOOSEST`], never
+//!    tighter than the configured tolerance): a maximum near or above the ceiling is
+//!    integrated to the configured tolerance, one far below it only as finely as that.
 //!
 //! A gain is found when it covers a scan point: any cone of half-angle 1.6° (isotropic
 //! models: any band of θo 0.5° wide) holds one, and there the estimate's bound makes the
@@ -54,6 +57,8 @@ pub const LOCAL_MAXIMA: usize = 3;
 pub const MAX_ENGINE_SETTLES: usize = 16;
 /// The loosest relative target of the local search's albedos (see [`max_albedo`]).
 const LOCATE_LOOSEST: f64 = 1e-4;
+/// The loosest relative tolerance of the final value (step 4).
+pub const VALUE_LOOSEST: f64 = 1e-4;
 /// Scan points settled at once (in parallel) by the second estimate.
 const SETTLE_BATCH: usize = 16;
 
@@ -426,10 +431,18 @@ pub fn max_albedo(
         .max_by(|a, b| a.max_channel().total_cmp(&b.max_channel()))
         .ok_or(AlbedoNonFinite { wi: DVec3::Z, wo: DVec3::Z, value: f64::NAN })?;
     // The engine is deterministic: a direction it settled in step 2 is not integrated again.
+    // Its target is a thousandth of the best estimate's distance below the ceiling (relative
+    // to the estimate), never looser than VALUE_LOOSEST nor tighter than `config`'s: the
+    // verdict is as safe, and a maximum far below the ceiling (a measured material's 0.3–0.5)
+    // is not integrated to 1e-11 through kinks that make the engine spend its whole budget.
+    let margin = ceiling - (best.max_channel() + best.error_estimate);
+    let value_tol = (1e-3 * margin / best.max_channel().abs().max(f64::MIN_POSITIVE))
+        .clamp(config.rel_tol, VALUE_LOOSEST.max(config.rel_tol));
+    let value_config = config.with_rel_tol(if margin > 0.0 { value_tol } else { config.rel_tol });
     let by_engine = |a: &Albedo, engine: &mut Vec<Albedo>| {
         let same = |e: &Albedo| e.theta_o == a.theta_o && e.phi_o == a.phi_o;
         if !engine.iter().any(same) {
-            engine.push(albedo(model, a.theta_o, a.phi_o, config)?);
+            engine.push(albedo(model, a.theta_o, a.phi_o, &value_config)?);
         }
         Ok::<(), AlbedoNonFinite>(())
     };
