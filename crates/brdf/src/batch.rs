@@ -393,3 +393,55 @@ pub(crate) fn eval_by_lanes(
         store(&mut out.b, i, b);
     }
 }
+
+/// The scalar and batch methods of [`Brdf`](crate::Brdf) for a model whose `eval`, `pdf` and
+/// `sample` are lane kernels (inherent `eval_lanes(wi, wo) -> [R; 3]`, `pdf_lanes(wi, wo) ->
+/// R` and `sample_lanes(wo, u0, u1) -> (wi, pdf, weight, valid)`, generic over
+/// [`Real`](crate::simd::Real)): the scalar call is the kernel's f64 lane, and the batches
+/// run it four lanes at a time through [`eval_by_lanes`], [`pdf_by_lanes`] and
+/// [`sample_by_lanes`], bit for bit the scalar calls. Invoked inside `impl Brdf for …`.
+macro_rules! brdf_by_lane_kernels {
+    () => {
+        fn eval(&self, wi: glam::DVec3, wo: glam::DVec3) -> $crate::Rgb {
+            $crate::Rgb(self.eval_lanes($crate::simd::V3::of(wi), $crate::simd::V3::of(wo)))
+        }
+
+        fn sample(&self, wo: glam::DVec3, u: glam::DVec2) -> Option<$crate::BrdfSample> {
+            let (wi, pdf, weight, valid) = self.sample_lanes($crate::simd::V3::of(wo), u.x, u.y);
+            valid.then(|| $crate::BrdfSample { wi: wi.vec(), pdf, weight: $crate::Rgb(weight) })
+        }
+
+        fn pdf(&self, wi: glam::DVec3, wo: glam::DVec3) -> f64 {
+            self.pdf_lanes($crate::simd::V3::of(wi), $crate::simd::V3::of(wo))
+        }
+
+        /// Four lanes at a time (the kernel of the scalar call).
+        fn eval_many(
+            &self,
+            wo: glam::DVec3,
+            wi: &$crate::batch::Directions,
+            out: &mut $crate::batch::RgbBatch,
+        ) {
+            let wo = $crate::simd::V3::splat(wo);
+            $crate::batch::eval_by_lanes(wi, out, |wi| self.eval_lanes(wi, wo));
+        }
+
+        /// Four lanes at a time.
+        fn pdf_many(&self, wo: glam::DVec3, wi: &$crate::batch::Directions, out: &mut Vec<f64>) {
+            let wo = $crate::simd::V3::splat(wo);
+            $crate::batch::pdf_by_lanes(wi, out, |wi| self.pdf_lanes(wi, wo));
+        }
+
+        /// Four lanes at a time.
+        fn sample_many(
+            &self,
+            wo: glam::DVec3,
+            u: &$crate::batch::Uniforms,
+            out: &mut $crate::batch::SampleBatch,
+        ) {
+            let wo = $crate::simd::V3::splat(wo);
+            $crate::batch::sample_by_lanes(u, out, |u0, u1| self.sample_lanes(wo, u0, u1));
+        }
+    };
+}
+pub(crate) use brdf_by_lane_kernels;

@@ -3,17 +3,14 @@
 
 use std::f64::consts::{FRAC_PI_2, PI};
 
-use glam::{DVec2, DVec3};
+use glam::DVec3;
 
 use super::half_vector::DiffuseMixture;
-use crate::batch::{
-    Directions, RgbBatch, SampleBatch, Uniforms, eval_by_lanes, pdf_by_lanes, sample_by_lanes,
-};
 use crate::error::{BrdfError, check_colour, check_non_negative, check_unit_colour};
 use crate::geometry::reflect_about_normal;
 use crate::simd::trig::sin_cos_turns;
 use crate::simd::{Real, V3};
-use crate::{Brdf, BrdfSample, LobeHint, Rgb};
+use crate::{Brdf, LobeHint, Rgb};
 
 /// The Ashikhmin–Shirley BRDF (Ashikhmin & Shirley, "An Anisotropic Phong BRDF Model", JGT
 /// 5(2), 2000): with the unit half vector h, k = wi or wo (k·h is the same for both) and the
@@ -210,36 +207,7 @@ impl Brdf for AshikhminShirley {
         )
     }
 
-    fn eval(&self, wi: DVec3, wo: DVec3) -> Rgb {
-        Rgb(self.eval_lanes(V3::of(wi), V3::of(wo)))
-    }
-
-    fn sample(&self, wo: DVec3, u: DVec2) -> Option<BrdfSample> {
-        let (wi, pdf, weight, valid) = self.sample_lanes(V3::of(wo), u.x, u.y);
-        valid.then(|| BrdfSample { wi: wi.vec(), pdf, weight: Rgb(weight) })
-    }
-
-    fn pdf(&self, wi: DVec3, wo: DVec3) -> f64 {
-        self.pdf_lanes(V3::of(wi), V3::of(wo))
-    }
-
-    /// Four lanes at a time (the kernel of the scalar call).
-    fn eval_many(&self, wo: DVec3, wi: &Directions, out: &mut RgbBatch) {
-        let wo = V3::splat(wo);
-        eval_by_lanes(wi, out, |wi| self.eval_lanes(wi, wo));
-    }
-
-    /// Four lanes at a time.
-    fn pdf_many(&self, wo: DVec3, wi: &Directions, out: &mut Vec<f64>) {
-        let wo = V3::splat(wo);
-        pdf_by_lanes(wi, out, |wi| self.pdf_lanes(wi, wo));
-    }
-
-    /// Four lanes at a time.
-    fn sample_many(&self, wo: DVec3, u: &Uniforms, out: &mut SampleBatch) {
-        let wo = V3::splat(wo);
-        sample_by_lanes(u, out, |u0, u1| self.sample_lanes(wo, u0, u1));
-    }
+    crate::batch::brdf_by_lane_kernels!();
 
     fn lobe(&self, wo: DVec3) -> Option<LobeHint> {
         // The wider of the two cosⁿ lobes, twice as wide in wi as in h.
