@@ -116,6 +116,7 @@ fn refine<F: Fn(DVec3) -> f64 + ?Sized>(
 ) -> (DVec3, f64) {
     let (mut best, mut best_v, mut h) = (start, start_v, step);
     while h > min_step {
+        let base = best;
         let mut moved = false;
         for k in 0..8 {
             let w = tilt(best, k as f64 * PI / 4.0, h);
@@ -131,6 +132,25 @@ fn refine<F: Fn(DVec3) -> f64 + ?Sized>(
         }
         if !moved {
             h *= 0.5;
+            continue;
+        }
+        // A pattern move (Hooke & Jeeves 1961): on along the round's displacement, doubling
+        // it while |g| rises. A lobe elongated along a ridge (a microfacet lobe at grazing
+        // incidence is ~50 times longer towards the zenith than across) is otherwise climbed
+        // by compass steps no longer than its width: measured 3.5–30 k evaluations from the
+        // scan's point to the peak of a user's GGX (0.1, 0.4) at θo = 89.99°.
+        let mut stride = best - base;
+        loop {
+            let w = (best + stride).normalize();
+            if upper && w.z <= 0.0 {
+                break;
+            }
+            let v = g.eval(w).abs();
+            if v <= best_v {
+                break;
+            }
+            (best, best_v) = (w, v);
+            stride *= 2.0;
         }
     }
     (best, best_v)
@@ -177,5 +197,42 @@ pub(crate) fn find_lobe<F: Fn(DVec3) -> f64 + ?Sized>(
     match trap.tripped() {
         Some(bad) => Err(bad),
         None => Ok((found, trap.evaluations())),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use brdf::geometry::{Frame, spherical_direction};
+
+    use super::*;
+
+    /// A ridge: a lobe 50 times longer than wide (a microfacet lobe at grazing incidence is
+    /// so), its long axis 20° off the frame's, is found at its peak with its narrow width, and
+    /// the pattern moves climb it in a fraction of the compass search's evaluations (measured:
+    /// 17,162 evaluations without them, 3,888 with). Along the ridge g is flat (1e-6 rad from
+    /// the peak it falls by 5e-11), hence the axis to 1e-6 rad.
+    #[test]
+    fn a_ridge_is_climbed_along_its_length() {
+        let axis = spherical_direction(1.2, 0.3);
+        let f = Frame::from_axis(axis);
+        let (s20, c20) = 20f64.to_radians().sin_cos();
+        let (long, across) = (c20 * f.s + s20 * f.t, -s20 * f.s + c20 * f.t);
+        let (narrow, wide) = (0.002, 0.1);
+        let g = |w: DVec3| {
+            let (x, y) = (w.dot(across), w.dot(long));
+            if w.dot(axis) <= 0.0 {
+                0.0
+            } else {
+                (-0.5 * (x * x / (narrow * narrow) + y * y / (wide * wide))).exp()
+            }
+        };
+        let (found, evaluations) =
+            find_lobe(&g, Domain::UpperHemisphere, &PeakSearch::THOROUGH).unwrap();
+        let found = found.expect("a lobe");
+        let off = found.axis.dot(axis).min(1.0).acos();
+        eprintln!("axis off by {off:.2e} rad, width {}, {evaluations} evaluations", found.width);
+        assert!(off < 1e-6, "axis off by {off:e} rad");
+        assert!((found.width / narrow - 1.0).abs() < 0.1, "width {}", found.width);
+        assert!(evaluations < 6_000, "{evaluations} evaluations");
     }
 }
