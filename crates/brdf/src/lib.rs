@@ -67,7 +67,7 @@ pub mod text;
 pub mod warp;
 
 pub use error::BrdfError;
-pub use model::{Brdf, BrdfSample, IncidentGrid, LobeHint};
+pub use model::{Brdf, BrdfSample, Elongation, IncidentGrid, LobeHint};
 pub use models::Formula;
 pub use models::{
     AshikhminShirley, BlinnPhong, BlinnPhongNormalization, Burley, Eon, EonAlbedo, OrenNayar,

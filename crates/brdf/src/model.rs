@@ -143,14 +143,70 @@ pub struct LobeHint {
     /// The lobe's angular scale in radians: the angle from the axis at which it has fallen to
     /// about e^{-1/2} of its peak (`≈ 1/√n` for a cosⁿ lobe; π/2 or more for a broad one).
     pub width: f64,
+    /// For a lobe that is not round about its axis (an anisotropic model's), the axes of its
+    /// ellipse; `None` for a round lobe, or when unknown (integrators then treat it as round).
+    pub elongation: Option<Elongation>,
+}
+
+/// The elliptical cross-section of a lobe about its axis: the lobe falls off as about
+/// `exp(−(x²/long² + y²/short²)/2)` with `x` the angle from the axis along `direction` and `y`
+/// the angle across it. Only the direction and the ratio `long/short` shape an integrator's
+/// cells; [`LobeHint::width`] still places its breaks in the angle from the axis.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Elongation {
+    /// The unit direction of the long axis, orthogonal to [`LobeHint::axis`] (a tangent of the
+    /// sphere at the lobe's peak).
+    pub direction: DVec3,
+    /// The lobe's angular width along `direction` (radians, > 0).
+    pub long: f64,
+    /// Its angular width across `direction` (radians, 0 < short ≤ long).
+    pub short: f64,
+}
+
+impl Elongation {
+    /// The elongation of a microfacet lobe around the mirror direction of `wo`, whose
+    /// half-vector density falls off as `exp(−(sₓ²/σₓ² + s_y²/σ_y²)/2)` in the slopes
+    /// `(sₓ, s_y)` of h (Beckmann and Ward: σ = α/√2; Ashikhmin–Shirley: σ = 1/√n; GGX about
+    /// the same near its peak). To first order about h = z, a slope `d` of h in the local
+    /// frame moves `wi = 2 (wo·h) h − wo` by `2 (d·e∥) u + 2 cos θo (d·e⊥) e⊥` (e∥, e⊥ the
+    /// horizontal directions in and across the plane of incidence, u the tangent of the
+    /// mirror direction's meridian towards the normal): the long slope axis maps to the
+    /// direction `(d·e∥) u + (d·e⊥) e⊥`, the factor cos θo, which shortens the lobe across the
+    /// plane of incidence towards grazing, left out (the hint is a first-order shape, and the
+    /// horizon clips those lobes anyway). `None` when σₓ = σ_y (a round lobe).
+    pub fn of_slopes(wo: DVec3, sigma_x: f64, sigma_y: f64) -> Option<Elongation> {
+        if sigma_x == sigma_y || !(sigma_x > 0.0 && sigma_y > 0.0) {
+            return None;
+        }
+        let (long, short, d) = if sigma_x > sigma_y {
+            (sigma_x, sigma_y, DVec3::X)
+        } else {
+            (sigma_y, sigma_x, DVec3::Y)
+        };
+        let horizontal = DVec3::new(wo.x, wo.y, 0.0);
+        let len = horizontal.length();
+        let e_par = if len > 1e-12 { horizontal / len } else { DVec3::X };
+        let e_perp = DVec3::new(-e_par.y, e_par.x, 0.0);
+        let cos_o = wo.z.clamp(-1.0, 1.0);
+        let sin_o = len.min(1.0);
+        // The tangent at R = −sin θo e∥ + cos θo z towards the normal.
+        let u = cos_o * e_par + sin_o * DVec3::Z;
+        let direction = (d.dot(e_par) * u + d.dot(e_perp) * e_perp).normalize();
+        Some(Elongation { direction, long: 2.0 * long, short: 2.0 * short })
+    }
 }
 
 impl LobeHint {
+    /// A round lobe of the given width around `axis`.
+    pub fn round(axis: DVec3, width: f64) -> LobeHint {
+        LobeHint { axis, width, elongation: None }
+    }
+
     /// The hint for a cosⁿ lobe around `axis`: cosⁿ α ≈ exp(−n α²/2), so the width is 1/√n,
     /// capped at π/2.
     pub fn cosine_power(axis: DVec3, exponent: f64) -> LobeHint {
         let width = if exponent > 0.0 { exponent.sqrt().recip() } else { f64::INFINITY };
-        LobeHint { axis, width: width.min(std::f64::consts::FRAC_PI_2) }
+        LobeHint::round(axis, width.min(std::f64::consts::FRAC_PI_2))
     }
 }
 

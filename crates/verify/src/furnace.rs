@@ -62,7 +62,7 @@ pub(crate) fn integrate_normals<G: Fn(DVec3) -> f64 + Sync>(
         let r = h.z / w.z;
         g(h) * ax * ay * r * r * r
     };
-    let hint = LobeHint { axis: frame.to_frame(DVec3::Z), width: STRETCHED_WIDTH };
+    let hint = LobeHint::round(frame.to_frame(DVec3::Z), STRETCHED_WIDTH);
     integrate(&integrand, Domain::UpperHemisphere, Some(hint), config)
 }
 
@@ -132,7 +132,7 @@ pub fn furnace_albedo(
     };
     let (x, y) = m.alpha();
     let width = (2.0 * (0.6 * x.min(y)).atan()).min(std::f64::consts::FRAC_PI_2);
-    let hint = LobeHint { axis: reflect_about_normal(wo), width };
+    let hint = LobeHint::round(reflect_about_normal(wo), width);
     integrate(&g, Domain::UpperHemisphere, Some(hint), config)
 }
 

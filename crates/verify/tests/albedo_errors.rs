@@ -50,6 +50,14 @@ fn models() -> Vec<Case> {
             ),
             None,
         ),
+        // Elongated lobes (4:1 and 3:1), whose cells have their azimuth warped along the
+        // ellipse (`brdf::Elongation`).
+        (
+            brdf::spec::load_model("Microfacet(distribution: Beckmann, alpha: (0.05, 0.2))")
+                .unwrap(),
+            None,
+        ),
+        (brdf::spec::load_model("Ward(alpha: (0.1, 0.3), variant: Duer)").unwrap(), None),
         (brdf::spec::load_model(table).unwrap(), None),
         // A jump across every panel: the albedo is exactly 1 for every wo.
         (Box::new(broken_models::SteppedLambertian), Some([1.0; 3])),

@@ -137,7 +137,7 @@ impl DirectionSampler for VisibleNormals<'_> {
     fn lobe(&self) -> Option<LobeHint> {
         let (x, y) = self.microfacets.alpha();
         let width = (0.6 * x.min(y)).atan().min(std::f64::consts::FRAC_PI_2);
-        Some(LobeHint { axis: DVec3::Z, width })
+        Some(LobeHint::round(DVec3::Z, width))
     }
 }
 

@@ -296,4 +296,16 @@ impl Ndf {
         };
         (2.0 * half).min(std::f64::consts::FRAC_PI_2)
     }
+
+    /// The elliptical cross-section of the BRDF lobe around the mirror direction of `wo`
+    /// ([`crate::Elongation::of_slopes`], with the slope widths of [`Ndf::lobe_width`]: GGX
+    /// 0.533 α, Beckmann α/√2 per axis); `None` for an isotropic distribution.
+    pub fn elongation(&self, wo: DVec3) -> Option<crate::Elongation> {
+        let (x, y) = self.alpha();
+        let k = match self {
+            Ndf::Ggx(_) => 0.533,
+            Ndf::Beckmann(_) => std::f64::consts::FRAC_1_SQRT_2,
+        };
+        crate::Elongation::of_slopes(wo, k * x, k * y)
+    }
 }

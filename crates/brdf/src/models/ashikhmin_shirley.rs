@@ -213,7 +213,10 @@ impl Brdf for AshikhminShirley {
         // The wider of the two cosⁿ lobes, twice as wide in wi as in h.
         let n = self.nu.min(self.nv);
         let width = if n > 0.0 { 2.0 / n.sqrt() } else { f64::INFINITY };
-        Some(LobeHint { axis: reflect_about_normal(wo), width: width.min(FRAC_PI_2) })
+        // h_zᵉ ≈ exp(−(nu sₓ² + nv s_y²)/2) in the slopes of h: widths 1/√nu and 1/√nv.
+        let slope = |n: f64| if n > 0.0 { n.sqrt().recip() } else { f64::INFINITY };
+        let elongation = crate::Elongation::of_slopes(wo, slope(self.nu), slope(self.nv));
+        Some(LobeHint { axis: reflect_about_normal(wo), width: width.min(FRAC_PI_2), elongation })
     }
 
     fn incident_grid(&self, wo: DVec3) -> Option<crate::IncidentGrid> {

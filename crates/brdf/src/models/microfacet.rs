@@ -397,7 +397,11 @@ impl Brdf for Microfacet {
     }
 
     fn lobe(&self, wo: DVec3) -> Option<LobeHint> {
-        Some(LobeHint { axis: reflect_about_normal(wo), width: self.ndf.lobe_width() })
+        Some(LobeHint {
+            axis: reflect_about_normal(wo),
+            width: self.ndf.lobe_width(),
+            elongation: self.ndf.elongation(wo),
+        })
     }
 
     fn is_isotropic(&self) -> bool {

@@ -249,7 +249,13 @@ impl Brdf for Ward {
         }
         // e^(−tan²θh/α²) falls to e^(−1/2) at tan θh = α/√2, and wi moves twice as far as h.
         let width = (std::f64::consts::SQRT_2 * self.ax.max(self.ay)).min(FRAC_PI_2);
-        Some(LobeHint { axis: reflect_about_normal(wo), width })
+        // The slopes' e^(−1/2) widths are α/√2 per axis, and the lobe is as elongated.
+        let elongation = crate::Elongation::of_slopes(
+            wo,
+            std::f64::consts::FRAC_1_SQRT_2 * self.ax,
+            std::f64::consts::FRAC_1_SQRT_2 * self.ay,
+        );
+        Some(LobeHint { axis: reflect_about_normal(wo), width, elongation })
     }
 
     fn is_isotropic(&self) -> bool {

@@ -36,11 +36,9 @@ impl DirectionSampler for Light {
     /// angular radius.
     fn lobe(&self) -> Option<LobeHint> {
         match self {
-            Light::Sky(s) => {
-                Some(LobeHint { axis: s.sun_direction(), width: s.sun_cos_radius().acos() })
-            }
+            Light::Sky(s) => Some(LobeHint::round(s.sun_direction(), s.sun_cos_radius().acos())),
             Light::Cap(c) if c.half_angle() < 90.0 => {
-                Some(LobeHint { axis: c.axis(), width: c.half_angle().to_radians() })
+                Some(LobeHint::round(c.axis(), c.half_angle().to_radians()))
             }
             _ => None,
         }

@@ -116,7 +116,12 @@ pub fn albedo_estimate(
             // both rules agree while 85 times their difference off.
             let sectors =
                 if hint.is_some() && !model.is_isotropic() { ANISOTROPIC_SECTORS } else { 2 };
-            Cells::lobe_sectors(hint.map_or(DVec3::Z, |h| h.axis), hint.map(|h| h.width), sectors)
+            Cells::lobe_sectors(
+                hint.map_or(DVec3::Z, |h| h.axis),
+                hint.map(|h| h.width),
+                hint.and_then(|h| h.elongation),
+                sectors,
+            )
         }
     };
     let accuracy = CellAccuracy {

@@ -67,7 +67,7 @@ impl DirectionSampler for StretchedVisibleNormals<'_> {
     }
 
     fn lobe(&self) -> Option<LobeHint> {
-        Some(LobeHint { axis: DVec3::Z, width: std::f64::consts::FRAC_PI_4 })
+        Some(LobeHint::round(DVec3::Z, std::f64::consts::FRAC_PI_4))
     }
 }
 

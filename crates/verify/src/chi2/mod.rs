@@ -197,7 +197,7 @@ impl<'a> Chi2Test<'a> {
             }
             ChartKind::Lobe => {
                 let lobe = found();
-                let h = lobe.unwrap_or(brdf::LobeHint { axis: DVec3::Z, width: FRAC_PI_2 });
+                let h = lobe.unwrap_or(brdf::LobeHint::round(DVec3::Z, FRAC_PI_2));
                 (Chart::lobe(h, rows, cols), lobe.map(|h| h.axis))
             }
             ChartKind::EqualCount => {

@@ -10,6 +10,12 @@
 //!   smoothstep of the engine's outer panels, which turns the `√(α − a₀)` behaviour where the
 //!   horizon arc appears into a smooth function) and `φ = v·φ*(α)`, `φ*` the half-width of the
 //!   arc: `dω = sin α · (a₁ − a₀) s′(u) · φ*(α) du dv`;
+//! - the same for an elongated lobe ([`brdf::Elongation`]), with the azimuth warped so that
+//!   the cells follow its ellipse ([`AzimuthWarp`]): `v` spans the arc in a parameter `t`
+//!   with `φ = ψ + atan2(r sin t, cos t)` about the long axis' azimuth ψ, `r = short/long`
+//!   (the eccentric anomaly of the ellipse: a lobe `exp(−(x²/long² + y²/short²)/2)` is
+//!   `exp(−α²/(2 long² n(t)²))` at angle α, `n(t)² = cos² t + r² sin² t`, no longer peaked in
+//!   the azimuth), `dφ/dt = r / n(t)²`;
 //! - on a model's [`IncidentGrid`], its (θ, φ) cells with `dω = sin θ dθ dφ`.
 //!
 //! Every cell is integrated by an `n`-point tensor rule (the value) and an `m`-point one (the
@@ -23,10 +29,10 @@
 
 use std::collections::BinaryHeap;
 
-use brdf::IncidentGrid;
 #[cfg(test)]
 use brdf::Rgb;
 use brdf::batch::{Directions, RgbBatch};
+use brdf::{Elongation, IncidentGrid};
 use std::f64::consts::PI;
 
 use glam::DVec3;
@@ -59,8 +65,9 @@ pub(crate) struct CellAccuracy {
 /// The cells of an integral over the upper hemisphere.
 #[derive(Clone, Debug)]
 pub(crate) enum Cells {
-    /// Around a lobe axis, the outer panels at `breaks`, each cut into `sectors` cells in v.
-    Lobe { frame: LobeFrame, breaks: Vec<f64>, sectors: usize },
+    /// Around a lobe axis, the outer panels at `breaks`, each cut into `sectors` cells in v,
+    /// the azimuth warped for an elongated lobe.
+    Lobe { frame: LobeFrame, breaks: Vec<f64>, sectors: usize, warp: Option<AzimuthWarp> },
     /// The (θ, φ) cells between the given lines (both ends included).
     Grid { thetas: Vec<f64>, phis: Vec<f64> },
 }
@@ -70,16 +77,23 @@ impl Cells {
     /// sectors per panel.
     #[cfg(test)]
     pub(crate) fn lobe(axis: DVec3, width: Option<f64>) -> Cells {
-        Cells::lobe_sectors(axis, width, 2)
+        Cells::lobe_sectors(axis, width, None, 2)
     }
 
     /// The same cells, each panel cut into `sectors` equal parts in v (at least 2, even, so
-    /// that v = 0 — the plane of the axis and the normal — stays an edge).
-    pub(crate) fn lobe_sectors(axis: DVec3, width: Option<f64>, sectors: usize) -> Cells {
+    /// that v = 0 — the plane of the axis and the normal, or with an elongation the middle of
+    /// the arc in t — stays an edge), the azimuth warped by `elongation` when given.
+    pub(crate) fn lobe_sectors(
+        axis: DVec3,
+        width: Option<f64>,
+        elongation: Option<Elongation>,
+        sectors: usize,
+    ) -> Cells {
         let frame = LobeFrame::new(axis);
         let breaks = frame.alpha_breaks(Region::Upper, width);
         let sectors = sectors.max(2).next_multiple_of(2);
-        Cells::Lobe { frame, breaks, sectors }
+        let warp = elongation.and_then(|e| AzimuthWarp::new(&frame, e));
+        Cells::Lobe { frame, breaks, sectors, warp }
     }
 
     /// The cells of a model's grid over the upper hemisphere.
@@ -131,17 +145,33 @@ impl Cells {
     #[inline]
     fn row(&self, panel: usize, u: f64) -> Option<Row> {
         match self {
-            Cells::Lobe { frame, breaks, .. } => {
+            Cells::Lobe { frame, breaks, warp, .. } => {
                 let (a0, a1) = (breaks[panel], breaks[panel + 1]);
                 let len = a1 - a0;
                 let (s, ds) = (u * u * (3.0 - 2.0 * u), 6.0 * u * (1.0 - u));
                 let (sa, ca) = (a0 + len * s).sin_cos();
                 let [_, _, half] = frame.phi_breaks(Region::Upper, ca, sa)?;
-                Some(Row { sin: sa, cos: ca, half, jacobian: sa * len * ds })
+                let (mid, span, ratio) = match warp {
+                    Some(w) => {
+                        let r = w.ratio(sa);
+                        let (mid, span) = w.span(r, half);
+                        (mid, span, r)
+                    }
+                    None => (0.0, half, 1.0),
+                };
+                Some(Row { sin: sa, cos: ca, half, mid, span, ratio, jacobian: sa * len * ds })
             }
             Cells::Grid { .. } => {
                 let (st, ct) = u.sin_cos();
-                Some(Row { sin: st, cos: ct, half: 0.0, jacobian: st })
+                Some(Row {
+                    sin: st,
+                    cos: ct,
+                    half: 0.0,
+                    mid: 0.0,
+                    span: 0.0,
+                    ratio: 1.0,
+                    jacobian: st,
+                })
             }
         }
     }
@@ -155,7 +185,7 @@ impl Cells {
     #[inline]
     fn point(&self, row: &Row, v: f64) -> (DVec3, f64) {
         match self {
-            Cells::Lobe { frame, .. } => {
+            Cells::Lobe { frame, warp: None, .. } => {
                 let (phi, dphi) = if row.half < PI {
                     let (p, d) = (0.5 * v * (3.0 - v * v), 1.5 * (1.0 - v * v));
                     (row.half * p, row.half * d)
@@ -163,6 +193,17 @@ impl Cells {
                     (row.half * v, row.half)
                 };
                 (frame.direction(row.cos, row.sin, phi), row.jacobian * dphi)
+            }
+            Cells::Lobe { frame, warp: Some(w), .. } => {
+                let (t, dt) = if row.half < PI {
+                    let (p, d) = (0.5 * v * (3.0 - v * v), 1.5 * (1.0 - v * v));
+                    (row.mid + row.span * p, row.span * d)
+                } else {
+                    (row.mid + row.span * v, row.span)
+                };
+                let (cos_phi, sin_phi, dphi_dt) = w.azimuth(row.ratio, t);
+                let w = frame.direction_cs(row.cos, row.sin, cos_phi, sin_phi);
+                (w, row.jacobian * dt * dphi_dt)
             }
             Cells::Grid { .. } => {
                 let (sp, cp) = v.sin_cos();
@@ -173,13 +214,111 @@ impl Cells {
 }
 
 /// What the points of a panel at one u share: sin and cos of α (or θ), the half-width of the
-/// horizon arc, the Jacobian's factor in u.
+/// horizon arc (π for the whole circle), the middle and half-width of the arc in the warp's
+/// parameter t and the warp's ratio r there (when the azimuth is warped), the Jacobian's
+/// factor in u.
 #[derive(Clone, Copy, Debug)]
 struct Row {
     sin: f64,
     cos: f64,
     half: f64,
+    mid: f64,
+    span: f64,
+    ratio: f64,
     jacobian: f64,
+}
+
+/// The azimuth warp of an elongated lobe's cells (see the module documentation): on the
+/// circle at angle α from the axis, `φ(t) = ψ + atan2(r sin t, cos t)`, ψ the azimuth of the
+/// long axis in the lobe frame.
+///
+/// The lobe `exp(−(x²/long² + y²/short²)/2)` is, at angle α, `∝ exp(−κ sin²(φ − ψ)/2)` with
+/// `κ = α² (1/short² − 1/long²)`: peaked about the long axis, more sharply the further from
+/// the axis. In t, with `X = sin²(φ − ψ)`, the integrand times dφ/dt is
+/// `∝ e^{−κX/2} (1 − X + X/r²)`, flat to first order at the long axis when
+/// `r = (1 + κ/2)^{−1/2}`: no warp at the axis (r = 1), `r ≈ √2 short/α` further out. But the
+/// integrand may hold more than the lobe (a diffuse term), which a strong warp crowds across
+/// the long axis (dφ/dt = 1/r there): r is taken as `√((1 + ε² κ/2)/(1 + κ/2))`, ε =
+/// short/long, which is the same near the axis and tends to ε (the ellipse's own eccentric
+/// anomaly, ε at least [`FLATTEST`]) far from it, smoothly in α (a kink in r would be one in
+/// the integrand).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct AzimuthWarp {
+    /// ψ and its cosine and sine.
+    psi: f64,
+    cos_psi: f64,
+    sin_psi: f64,
+    /// (1/short² − 1/long²)/2: κ/(2α²).
+    curvature: f64,
+    /// short/long (at least [`FLATTEST`]), the smallest r.
+    flattest: f64,
+}
+
+/// The smallest ratio r of the warp: dφ/dt is at most 1/r, and a stronger warp would make
+/// what is not the lobe (a diffuse term) as hard to integrate as a lobe that narrow.
+const FLATTEST: f64 = 0.125;
+
+/// Below this ratio of the long width to the short one, a lobe is treated as round.
+const ROUND_ENOUGH: f64 = 1.05;
+
+impl AzimuthWarp {
+    /// The warp of `elongation` in `frame`; `None` when the lobe is round enough, or the
+    /// elongation is not usable (its direction along the axis, widths not positive).
+    fn new(frame: &LobeFrame, e: Elongation) -> Option<AzimuthWarp> {
+        let (s, t, _) = frame.basis();
+        let (x, y) = (e.direction.dot(s), e.direction.dot(t));
+        let usable = x.hypot(y) > 1e-6 && e.short > 0.0 && e.long.is_finite();
+        if !usable || e.short * ROUND_ENOUGH >= e.long {
+            return None;
+        }
+        let psi = y.atan2(x);
+        let (sin_psi, cos_psi) = psi.sin_cos();
+        let curvature = 0.5 * (e.short.powi(-2) - e.long.powi(-2));
+        Some(AzimuthWarp {
+            psi,
+            cos_psi,
+            sin_psi,
+            curvature,
+            flattest: (e.short / e.long).max(FLATTEST),
+        })
+    }
+
+    /// r on the circle at angle α from the axis.
+    #[inline]
+    fn ratio(&self, sin_a: f64) -> f64 {
+        // sin α for α: the same near the axis, bounded where the lobe has long fallen off.
+        let half_kappa = 0.5 * self.curvature * sin_a * sin_a;
+        ((1.0 + self.flattest * self.flattest * half_kappa) / (1.0 + half_kappa)).sqrt()
+    }
+
+    /// The inverse of the warp about ψ: t with `atan2(r sin t, cos t) = x` (x = φ − ψ), the
+    /// branch within π/2 of x (t and x agree at multiples of π/2), increasing in x.
+    fn parameter(r: f64, x: f64) -> f64 {
+        let (s, c) = x.sin_cos();
+        let t = s.atan2(r * c);
+        t + std::f64::consts::TAU * ((x - t) / std::f64::consts::TAU).round()
+    }
+
+    /// The middle and half-width in t of the arc |φ| < `half` (the whole circle when
+    /// `half ≥ π`: t over (−π, π], a period).
+    fn span(&self, r: f64, half: f64) -> (f64, f64) {
+        if half >= PI {
+            return (0.0, PI);
+        }
+        let (lo, hi) = (Self::parameter(r, -half - self.psi), Self::parameter(r, half - self.psi));
+        (0.5 * (lo + hi), 0.5 * (hi - lo))
+    }
+
+    /// cos φ, sin φ and dφ/dt at t.
+    #[inline]
+    fn azimuth(&self, r: f64, t: f64) -> (f64, f64, f64) {
+        let (s, c) = t.sin_cos();
+        let (x, y) = (c, r * s);
+        let n2 = x * x + y * y;
+        let inv = n2.sqrt().recip();
+        let (cx, sx) = (x * inv, y * inv);
+        (cx * self.cos_psi - sx * self.sin_psi, sx * self.cos_psi + cx * self.sin_psi, r / n2)
+    }
 }
 
 /// A cell in the coordinates of its panel.
@@ -478,6 +617,25 @@ mod tests {
                 assert!(r.error < 1e-10 && !r.exhausted, "{r:?}");
             }
         }
+        // The same with the azimuth warped for an elongated lobe, whatever its direction
+        // (a tangent at the axis, or with a component along it) and elongation, on a whole
+        // circle and on arcs cut by the horizon.
+        for axis in [DVec3::Z, spherical_direction(0.7, 0.2), spherical_direction(1.5, 3.0)] {
+            let frame = LobeFrame::new(axis);
+            let (s, t, _) = frame.basis();
+            for (direction, long) in [(s, 0.2), (t, 0.8), ((s + 2.0 * t + axis).normalize(), 3.0)] {
+                let e = Elongation { direction, long, short: 0.05 };
+                let cells = Cells::lobe_sectors(axis, Some(0.05), Some(e), 4);
+                assert!(matches!(cells, Cells::Lobe { warp: Some(_), .. }));
+                // (The warp concentrates dφ/dt across the long axis, where the cosine does
+                // not fall: 1e-11 rather than 1e-13.)
+                let accuracy = CellAccuracy { rel_tol: 1e-11, ..FINE };
+                let r = integrate_cells(&pointwise(cosine), &cells, &accuracy).unwrap();
+                assert!((r.value[0] - PI).abs() <= r.error && r.error < 1e-10, "{e:?}: {r:?}");
+                assert!((r.value[1] - TAU).abs() < 2e-10 && r.value[2] == 0.0, "{r:?}");
+                assert!(!r.exhausted, "{axis} {e:?}: {r:?}");
+            }
+        }
         // Phong n at normal incidence: ∫ cosⁿ⁺¹ θ dω = 2π/(n+2).
         for n in [1.0, 100.0, 1000.0] {
             let g = |w: DVec3| Rgb::splat(w.z.max(0.0).powf(n) * w.z);
@@ -511,6 +669,37 @@ mod tests {
         let d = (cells.value[0] - engine.value).abs();
         assert!(d < 1e-11 * engine.value, "{cells:?} vs {engine:?}");
         assert!(d <= cells.error + engine.error_estimate, "{cells:?} vs {engine:?}");
+    }
+
+    /// An elongated Gaussian lobe `exp(−(x²/long² + y²/short²)/2)` in the tangent plane at
+    /// its axis (x, y the components of w along the long axis and across it), at normal
+    /// incidence and clipped by the horizon: the warped cells agree with the unwarped ones
+    /// within their error estimates, at a fraction of the evaluations.
+    #[test]
+    fn an_elongated_lobe_agrees_with_the_round_cells_at_fewer_evaluations() {
+        for (theta, phi_long) in [(0.0, 0.3), (1.2, 1.0), (1.5, 0.0)] {
+            let axis = spherical_direction(theta, 2.0);
+            let frame = LobeFrame::new(axis);
+            let (s, t, _) = frame.basis();
+            let (sp, cp) = f64::sin_cos(phi_long);
+            let long = cp * s + sp * t;
+            let across = axis.cross(long);
+            let g = |w: DVec3| {
+                let (x, y) = (w.dot(long) / 0.2, w.dot(across) / 0.05);
+                Rgb::splat((-(x * x + y * y) / 2.0).exp() * w.z.max(0.0) * w.dot(axis).max(0.0))
+            };
+            let accuracy = CellAccuracy { rel_tol: 1e-10, depth: 12, ..FINE };
+            let e = Elongation { direction: long, long: 0.2, short: 0.05 };
+            let warped = Cells::lobe_sectors(axis, Some(0.05), Some(e), 4);
+            let round = Cells::lobe_sectors(axis, Some(0.05), None, 4);
+            let (w, r) = (
+                integrate_cells(&pointwise(g), &warped, &accuracy).unwrap(),
+                integrate_cells(&pointwise(g), &round, &accuracy).unwrap(),
+            );
+            let d = (w.value[0] - r.value[0]).abs();
+            assert!(d <= w.error + r.error, "θ = {theta}: {w:?} vs {r:?}");
+            assert!(!w.exhausted && w.evaluations < r.evaluations, "θ = {theta}: {w:?} vs {r:?}");
+        }
     }
 
     #[test]

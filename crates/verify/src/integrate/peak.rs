@@ -94,7 +94,7 @@ pub(crate) fn discover_with<F: Fn(DVec3) -> f64 + ?Sized>(
         // while the local frame and the support splitting follow it.
         return None;
     }
-    Some(LobeHint { axis, width: width.min(std::f64::consts::FRAC_PI_2) })
+    Some(LobeHint::round(axis, width.min(std::f64::consts::FRAC_PI_2)))
 }
 
 /// `axis` rotated by `angle` towards the tangent direction at azimuth `psi`.

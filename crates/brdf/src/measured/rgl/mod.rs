@@ -535,6 +535,7 @@ impl Brdf for Rgl {
         (wo.z > 0.0 && self.lobe_width <= GLOSSY_WIDTH).then(|| LobeHint {
             axis: crate::geometry::reflect_about_normal(wo),
             width: self.lobe_width,
+            elongation: None,
         })
     }
 
