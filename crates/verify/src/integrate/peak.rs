@@ -2,12 +2,14 @@
 //!
 //! A scan over a spherical Fibonacci point set locates the largest |g|; when it stands well
 //! above the mean, a pattern search on the sphere refines its position and bisection along
-//! four great circles measures the angle at which |g| falls to e^{-1/2} of the peak. The result
-//! is a [`LobeHint`] the panel splitter uses exactly like a model's own hint.
+//! eight great circles measures the angle at which |g| falls to e^{-1/2} of the peak: the
+//! narrowest of four of them is the width, and the ellipse through all eight the lobe's
+//! elongation ([`brdf::Elongation`]). The result is a [`LobeHint`] the integrators use exactly
+//! like a model's own hint.
 
 use std::f64::consts::{PI, TAU};
 
-use brdf::LobeHint;
+use brdf::{Elongation, LobeHint};
 use glam::DVec3;
 
 use super::Domain;
@@ -82,10 +84,13 @@ pub(crate) fn discover_with<F: Fn(DVec3) -> f64 + ?Sized>(
     } / n as f64)
         .sqrt();
     let (axis, peak) = refine(g, best, best_v, spacing, search.min_step, upper);
-    let width = [0.0, 0.5, 1.0, 1.5]
-        .iter()
-        .map(|q| half_width(g, axis, peak, q * PI, upper, search.width_bisections))
-        .fold(f64::INFINITY, f64::min);
+    let widths: [f64; 8] = std::array::from_fn(|k| {
+        half_width(g, axis, peak, k as f64 * PI / 4.0, upper, search.width_bisections)
+    });
+    // The width is the narrowest of the four along the frame's axes (as the panels were
+    // measured with); the ellipse through all eight is the lobe's elongation.
+    let width = widths.iter().step_by(2).fold(f64::INFINITY, |m, w| m.min(*w));
+    let (psi_long, long, short) = ellipse(&widths);
     if width < MIN_LOBE_WIDTH {
         // |g| falls to e^{-1/2} of its maximum within a micro-radian: the maximum sits on a
         // jump (the edge of the support, a step), not on a lobe. A frame around it would tilt
@@ -94,7 +99,33 @@ pub(crate) fn discover_with<F: Fn(DVec3) -> f64 + ?Sized>(
         // while the local frame and the support splitting follow it.
         return None;
     }
-    Some(LobeHint::round(axis, width.min(std::f64::consts::FRAC_PI_2)))
+    let f = brdf::geometry::Frame::from_axis(axis);
+    let (sin_psi, cos_psi) = psi_long.sin_cos();
+    let elongation = (short > 0.0 && long > short).then(|| Elongation {
+        direction: cos_psi * f.s + sin_psi * f.t,
+        long,
+        short,
+    });
+    Some(LobeHint { elongation, ..LobeHint::round(axis, width.min(std::f64::consts::FRAC_PI_2)) })
+}
+
+/// The ellipse through a lobe's half-widths measured at the azimuths `k·π/4` (k = 0..8) of
+/// its axis's frame: the long axis's azimuth, and the long and short half-widths.
+///
+/// Opposite half-widths are averaged into one radius `r(ψ)` per diameter, and an ellipse of
+/// semi-axes `a ≥ b` whose long axis lies at azimuth `ψ₀` has
+/// `1/r(ψ)² = A + B cos 2ψ + C sin 2ψ` with `A = (1/a² + 1/b²)/2`,
+/// `(B, C) = −R (cos 2ψ₀, sin 2ψ₀)` and `R = (1/b² − 1/a²)/2`: four diameters determine
+/// A, B and C (least squares, which here is `A` the mean of the four values, `B` and `C` half
+/// the differences of the perpendicular ones). A long half-width beyond π/2 is π/2.
+fn ellipse(widths: &[f64; 8]) -> (f64, f64, f64) {
+    let y: [f64; 4] = std::array::from_fn(|k| (2.0 / (widths[k] + widths[k + 4])).powi(2));
+    let a = 0.25 * y.iter().sum::<f64>();
+    let (b, c) = (0.5 * (y[0] - y[2]), 0.5 * (y[1] - y[3]));
+    let r = b.hypot(c);
+    let long = if a - r > 0.0 { (a - r).sqrt().recip() } else { f64::INFINITY };
+    let short = (a + r).sqrt().recip();
+    (0.5 * (-c).atan2(-b), long.min(std::f64::consts::FRAC_PI_2), short)
 }
 
 /// `axis` rotated by `angle` towards the tangent direction at azimuth `psi`.
@@ -207,7 +238,8 @@ mod tests {
     use super::*;
 
     /// A ridge: a lobe 50 times longer than wide (a microfacet lobe at grazing incidence is
-    /// so), its long axis 20° off the frame's, is found at its peak with its narrow width, and
+    /// so), its long axis 20° off the frame's, is found at its peak with its narrow width and
+    /// its ellipse, and
     /// the pattern moves climb it in a fraction of the compass search's evaluations (measured:
     /// 17,162 evaluations without them, 3,888 with). Along the ridge g is flat (1e-6 rad from
     /// the peak it falls by 5e-11), hence the axis to 1e-6 rad.
@@ -234,5 +266,35 @@ mod tests {
         assert!(off < 1e-6, "axis off by {off:e} rad");
         assert!((found.width / narrow - 1.0).abs() < 0.1, "width {}", found.width);
         assert!(evaluations < 6_000, "{evaluations} evaluations");
+        // Its ellipse: the long axis along the ridge, the widths within a tenth.
+        let e = found.elongation.expect("an elongated lobe");
+        let along = e.direction.dot(long).abs();
+        eprintln!("elongation {e:?}, |cos| to the ridge {along}");
+        assert!(along > 0.999, "long axis {:?} vs {long}", e.direction);
+        assert!((e.long / wide - 1.0).abs() < 0.1 && (e.short / narrow - 1.0).abs() < 0.1, "{e:?}");
+    }
+
+    /// The ellipse through eight half-widths of an elliptical lobe is that ellipse, at any
+    /// orientation; a round lobe's is round.
+    #[test]
+    fn the_ellipse_through_the_half_widths() {
+        for (a, b, psi0) in
+            [(0.1, 0.02, 0.35), (0.4, 0.1, -1.2), (0.05, 0.05, 0.0), (0.3, 0.1, 1.5)]
+        {
+            let widths: [f64; 8] = std::array::from_fn(|k| {
+                let d = k as f64 * PI / 4.0 - psi0;
+                1.0 / ((d.cos() / a).powi(2) + (d.sin() / b).powi(2)).sqrt()
+            });
+            let (psi, long, short) = ellipse(&widths);
+            assert!(
+                (long / a - 1.0).abs() < 1e-12 && (short / b - 1.0).abs() < 1e-12,
+                "{a} {b}: {long} {short}"
+            );
+            if a != b {
+                // The long axis's direction, up to a half turn.
+                let d = (psi - psi0).rem_euclid(PI);
+                assert!(d.min(PI - d) < 1e-12, "{psi} vs {psi0}");
+            }
+        }
     }
 }
