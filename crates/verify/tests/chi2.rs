@@ -222,6 +222,51 @@ fn the_power_of_the_default_is_stated_and_is_what_the_test_rejects() {
     assert!((excess - lambda).abs() < 4.0 * sd, "excess {excess} vs λ = {lambda} ± {sd}");
 }
 
+/// A sampler as a user writes it: another one's draws and pdf, without its hints.
+struct Unhinted<'a>(&'a dyn DirectionSampler);
+
+impl DirectionSampler for Unhinted<'_> {
+    fn name(&self) -> String {
+        format!("{} (no hint)", self.0.name())
+    }
+    fn sample(&self, u: DVec2) -> Option<DVec3> {
+        self.0.sample(u)
+    }
+    fn pdf(&self, w: DVec3) -> f64 {
+        self.0.pdf(w)
+    }
+}
+
+/// Without a hint, a sharp lobe is found in the pdf and tested on the lobe chart about it,
+/// as with the hint: ~1000 and more unpooled cells, the power within a fifth of the hinted
+/// test's, and a lobe drawn 2 % too narrow rejected (on the equal-area cells the default
+/// chose before, the same test kept 37 bins and stated no width power). A broad lobe keeps
+/// the equal-area chart.
+#[test]
+fn a_sharp_lobe_without_a_hint_is_tested_on_the_cells_of_the_lobe_found() {
+    let wo = spherical_direction(30f64.to_radians(), 0.0);
+    let c = Chi2Config { tests: TESTS, ..Chi2Config::default() };
+    let model = phong(1000.0);
+    let hinted = BrdfAt::new(&model, wo);
+    let with_hint = run(&hinted, &c);
+    let without = run(&Unhinted(&hinted), &c);
+    eprintln!("hinted {with_hint:?}\nunhinted {without:?}");
+    assert!(
+        without.passed && without.chart == ChartKind::Lobe && without.bins > 1000,
+        "{without:?}"
+    );
+    let (p, q) = (with_hint.power.unwrap(), without.power.unwrap());
+    assert!((q.total_variation / p.total_variation - 1.0).abs() < 0.2, "{p:?} vs {q:?}");
+    let narrow = WidthOff::new(1000.0, -0.02);
+    let broken = run(&Unhinted(&BrdfAt::new(&narrow, wo)), &c);
+    assert!(!broken.passed && broken.reason.is_none(), "{broken:?}");
+    let lambert = brdf::Lambertian::new(Rgb::ONE).unwrap();
+    let broad = BrdfAt::new(&lambert, wo);
+    let broad = Unhinted(&broad);
+    let t = Chi2Test::new(&broad, &Chi2Config { samples: 1000, ..c }).unwrap();
+    assert_eq!(t.chart().kind(), ChartKind::EqualArea);
+}
+
 /// The rejection probability the power figure states, measured: 40 independent histograms
 /// (seeds) of a lobe drawn ε* too narrow are rejected at least 36 times (0.99 is stated;
 /// P(≤ 35 of 40) < 10⁻⁴ at 0.99, so the figure is not optimistic), and a lobe drawn ε*/3

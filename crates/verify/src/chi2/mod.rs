@@ -172,23 +172,33 @@ impl<'a> Chi2Test<'a> {
     /// The test of `sampler` with the chart of `config.chart`, or when that is `None` the one
     /// its hints suggest: a grid → [`ChartKind::Grid`]; a lobe narrower than
     /// [`LOBE_CHART_MAX_WIDTH`] → [`ChartKind::Lobe`]; otherwise [`ChartKind::EqualArea`].
-    /// The lobe and equal-count charts of a sampler without a lobe hint are built about the
-    /// peak a scan of its pdf finds (about +z when it finds none).
+    /// A sampler without a lobe hint (a user's model) has its lobe found by a scan of its pdf,
+    /// and that lobe chooses the chart as a hint would, so that a sharp lobe is tested on
+    /// cells that resolve it (on the equal-area cells a lobe of exponent 1000 leaves about 30
+    /// cells after pooling); the lobe and equal-count charts are built about it (about +z
+    /// when none is found).
     pub fn new(sampler: &'a dyn DirectionSampler, config: &Chi2Config) -> Result<Self, Chi2Error> {
         validate(config)?;
         let (rows, cols) = (config.rows, config.cols);
         let hint = sampler.lobe();
-        let kind = config.chart.unwrap_or(match (sampler.grid(), hint) {
-            (Some(_), _) => ChartKind::Grid,
-            (None, Some(h)) if h.width < LOBE_CHART_MAX_WIDTH => ChartKind::Lobe,
-            _ => ChartKind::EqualArea,
-        });
-        let found = || {
+        let needs_lobe = match config.chart {
+            Some(ChartKind::Lobe | ChartKind::EqualCount) => true,
+            Some(ChartKind::EqualArea | ChartKind::Grid) => false,
+            None => sampler.grid().is_none(),
+        };
+        let found = if needs_lobe {
             hint.or_else(|| {
                 let pdf = |w: DVec3| sampler.pdf(w);
                 discover_peak(&Trap::new(&pdf), Domain::Sphere)
             })
+        } else {
+            hint
         };
+        let kind = config.chart.unwrap_or(match (sampler.grid(), found) {
+            (Some(_), _) => ChartKind::Grid,
+            (None, Some(h)) if h.width < LOBE_CHART_MAX_WIDTH => ChartKind::Lobe,
+            _ => ChartKind::EqualArea,
+        });
         let (chart, axis) = match kind {
             ChartKind::EqualArea => (Chart::equal_area(rows, cols), hint.map(|h| h.axis)),
             ChartKind::Grid => {
@@ -196,12 +206,12 @@ impl<'a> Chi2Test<'a> {
                 (Chart::grid(&grid, rows * cols), hint.map(|h| h.axis))
             }
             ChartKind::Lobe => {
-                let lobe = found();
+                let lobe = found;
                 let h = lobe.unwrap_or(brdf::LobeHint::round(DVec3::Z, FRAC_PI_2));
                 (Chart::lobe(h, rows, cols), lobe.map(|h| h.axis))
             }
             ChartKind::EqualCount => {
-                let lobe = found();
+                let lobe = found;
                 let (axis, width) = lobe.map_or((DVec3::Z, FRAC_PI_2), |h| (h.axis, h.width));
                 let pdf = |w: DVec3| sampler.pdf(w);
                 (Chart::equal_count(&pdf, axis, width, rows, cols), lobe.map(|h| h.axis))
