@@ -18,7 +18,8 @@ use glam::{DVec2, DVec3};
 
 /// Directions over the whole sphere (a spiral, so the count is not a multiple of 4), plus the
 /// pole, the horizon (z = ±0, 6e-17), grazing and below-horizon directions, the mirror
-/// directions of the outgoing set and a non-unit and a NaN vector.
+/// directions of the outgoing set, a non-unit vector, and vectors with a NaN x and a NaN z
+/// (a batch must keep the NaN the scalar call returns, not clip it to 0).
 fn incident() -> Directions {
     let n = 1001;
     let mut d: Directions = (0..n)
@@ -39,6 +40,7 @@ fn incident() -> Directions {
         spherical_direction(1e-9, 1.0),
         DVec3::new(0.3, 0.2, 0.5),
         DVec3::new(f64::NAN, 0.0, 0.5),
+        DVec3::new(0.0, 0.3, f64::NAN),
     ] {
         d.push(w);
     }
@@ -178,10 +180,15 @@ fn builtin_models() -> Vec<Box<dyn Brdf>> {
         brdf::spec::load_model_file(&data("data/models/phong10-table.ron")).unwrap(),
     ];
     // The microfacet models: GGX's kernels (every sampler, masking and Fresnel), and
-    // Beckmann through the default loops (eval_cos_many: its own loop, Λ(wo) once).
-    for (d, s) in
-        [("GGX", "Vndf"), ("GGX", "VndfSphericalCap"), ("GGX", "Ndf"), ("Beckmann", "Vndf")]
-    {
+    // Beckmann's loops with what depends on wo alone computed once (Λ(wo); the visible
+    // slopes' setup), both of its samplers.
+    for (d, s) in [
+        ("GGX", "Vndf"),
+        ("GGX", "VndfSphericalCap"),
+        ("GGX", "Ndf"),
+        ("Beckmann", "Vndf"),
+        ("Beckmann", "Ndf"),
+    ] {
         for alpha in ["0.3", "(0.2, 0.7)", "0.01", "2.5"] {
             for masking in ["HeightCorrelated", "Separable"] {
                 for fresnel in [

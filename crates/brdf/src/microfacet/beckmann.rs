@@ -133,9 +133,25 @@ impl Beckmann {
     }
 
     /// A visible normal for `wo` (`wo_z > 0`) by Heitz & d'Eon 2014: density D_wo(h).
+    #[inline]
     pub fn sample_visible_normal(&self, wo: DVec3, u: DVec2) -> DVec3 {
+        self.sample_visible_normal_from(&self.visible_slopes(wo), u)
+    }
+
+    /// What [`Beckmann::sample_visible_normal`] computes from `wo` alone (`wo_z > 0`), for
+    /// draws of many normals at one `wo` (a batch, a chi-square test).
+    #[inline]
+    pub fn visible_slopes(&self, wo: DVec3) -> VisibleSlopes {
         let (cos_t, sin_t, cos_p, sin_p) = self.stretched_angles(wo);
-        let sx = visible_slope_x(cos_t, sin_t, u.x);
+        VisibleSlopes { x: SlopeSetup::new(cos_t, sin_t), cos_p, sin_p }
+    }
+
+    /// [`Beckmann::sample_visible_normal`] at the `wo` of `slopes` (from
+    /// [`Beckmann::visible_slopes`] of this distribution): the same bits.
+    #[inline]
+    pub fn sample_visible_normal_from(&self, slopes: &VisibleSlopes, u: DVec2) -> DVec3 {
+        let (cos_p, sin_p) = (slopes.cos_p, slopes.sin_p);
+        let sx = slopes.x.invert(u.x);
         let sy = gaussian_slope(u.y);
         let x = (cos_p * sx - sin_p * sy) * self.ax;
         let y = (sin_p * sx + cos_p * sy) * self.ay;
@@ -178,37 +194,117 @@ fn gaussian_slope(u: f64) -> f64 {
     (normal_quantile(u) * FRAC_1_SQRT_2).clamp(-SLOPE_LIMIT, SLOPE_LIMIT)
 }
 
-/// The first guess of [`visible_slope_x`] (sin θ > 0, `hi` the upper end of the slopes) and
-/// the target `u · N(hi)` of C's numerator N.
-#[inline]
-fn slope_guess(cos_t: f64, sin_t: f64, hi: f64, u: f64) -> (f64, f64) {
-    let k = sin_t * FRAC_1_SQRT_PI;
-    // At the cap of 8 the numerator is 2 cos θ to rounding (erfc(−8) = 2 − 1e-29, and
-    // k e^{−64} < 1e-28 against 2 cos θ ≥ 1.98).
-    let cut = hi < SLOPE_LIMIT;
-    let (top, edge) = if cut {
-        let e = (-hi * hi).exp();
-        (erfc_with_exp(-hi, e), k * e)
-    } else {
-        (2.0, 0.0)
-    };
-    let norm = cos_t * top + edge;
-    let target = u * norm;
-    let b = 2.0 * cos_t + 4.0 * k;
-    let p = 2.0 * target / (b + (b * b - 16.0 * k * target).max(0.0).sqrt());
-    let x = normal_quantile(p.min(0.5 * top)) * FRAC_1_SQRT_2;
-    if cut && edge > 0.0 {
-        let w = ((1.0 - u) * norm / edge).sqrt();
-        let w = w / (1.0 + 4.0 / 3.0 * hi * w).sqrt();
-        // The expansion where it holds (w small), or where the quadratic's guess sits at the
-        // cut-off (the edge term 4p(1 − p) underestimates e^{−x̃²} there, so p comes out too
-        // large) and the iteration would crawl along the flat end of C: hi − w, to the left of the root
-        // (the truncated expansion overestimates w), where C's slope is not small.
-        if w * (1.0 + hi) < 0.05 || (hi - x < 0.25 * w && hi - w > -SLOPE_LIMIT) {
-            return (hi - w, target);
+/// The visible-normal draw's constants at one `wo` (see [`Beckmann::visible_slopes`]): the
+/// stretched azimuth and the slope inversion's setup.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct VisibleSlopes {
+    x: SlopeSetup,
+    cos_p: f64,
+    sin_p: f64,
+}
+
+/// What [`invert_slope_cdf`] computes from θ alone: the upper end of the slopes, C's
+/// normalization N(hi) (one exponential and one erfc when hi < 8), and the constants of the
+/// first guess — each the expression the scalar draw evaluated, so a draw from the setup is
+/// bit for bit the draw that computed it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct SlopeSetup {
+    cos_t: f64,
+    sin_t: f64,
+    /// min(cot θ, 8).
+    hi: f64,
+    /// hi < 8: C is cut off at cot θ.
+    cut: bool,
+    /// erfc(−hi) (2 at the cap).
+    top: f64,
+    /// sin θ e^{−hi²}/√π (0 at the cap).
+    edge: f64,
+    /// N(hi) = cos θ · top + edge.
+    norm: f64,
+    /// b = 2 cos θ + 4 sin θ/√π, b², 16 sin θ/√π: the quadratic of the first guess.
+    b: f64,
+    b2: f64,
+    k16: f64,
+    /// 1 + hi and 4 hi/3, of the guess near the cut-off.
+    one_plus_hi: f64,
+    four_thirds_hi: f64,
+}
+
+impl SlopeSetup {
+    #[inline]
+    fn new(cos_t: f64, sin_t: f64) -> SlopeSetup {
+        let hi = slope_upper(cos_t, sin_t);
+        let k = sin_t * FRAC_1_SQRT_PI;
+        // At the cap of 8 the numerator is 2 cos θ to rounding (erfc(−8) = 2 − 1e-29, and
+        // k e^{−64} < 1e-28 against 2 cos θ ≥ 1.98).
+        let cut = hi < SLOPE_LIMIT;
+        let (top, edge) = if cut {
+            let e = (-hi * hi).exp();
+            (erfc_with_exp(-hi, e), k * e)
+        } else {
+            (2.0, 0.0)
+        };
+        let b = 2.0 * cos_t + 4.0 * k;
+        SlopeSetup {
+            cos_t,
+            sin_t,
+            hi,
+            cut,
+            top,
+            edge,
+            norm: cos_t * top + edge,
+            b,
+            b2: b * b,
+            k16: 16.0 * k,
+            one_plus_hi: 1.0 + hi,
+            four_thirds_hi: 4.0 / 3.0 * hi,
         }
     }
-    (x, target)
+
+    /// C⁻¹(u) (see [`invert_slope_cdf`]).
+    #[inline]
+    fn invert(&self, u: f64) -> f64 {
+        if self.sin_t == 0.0 {
+            return gaussian_slope(u);
+        }
+        invert_slope_cdf(self, u)
+    }
+
+    /// The first guess of the inversion (sin θ > 0) and the target `u · N(hi)` of C's
+    /// numerator N.
+    #[inline]
+    fn guess(&self, u: f64) -> (f64, f64) {
+        let (hi, norm, edge) = (self.hi, self.norm, self.edge);
+        let target = u * norm;
+        let p = 2.0 * target / (self.b + (self.b2 - self.k16 * target).max(0.0).sqrt());
+        let x = normal_quantile(p.min(0.5 * self.top)) * FRAC_1_SQRT_2;
+        if self.cut && edge > 0.0 {
+            let w = ((1.0 - u) * norm / edge).sqrt();
+            let w = w / (1.0 + self.four_thirds_hi * w).sqrt();
+            // The expansion where it holds (w small), or where the quadratic's guess sits at
+            // the cut-off (the edge term 4p(1 − p) underestimates e^{−x̃²} there, so p comes
+            // out too large) and the iteration would crawl along the flat end of C: hi − w,
+            // to the left of the root (the truncated expansion overestimates w), where C's
+            // slope is not small.
+            if w * self.one_plus_hi < 0.05 || (hi - x < 0.25 * w && hi - w > -SLOPE_LIMIT) {
+                return (hi - w, target);
+            }
+        }
+        (x, target)
+    }
+}
+
+/// The first guess of [`invert_slope_cdf`] (sin θ > 0) and the target `u · N(hi)` of C's
+/// numerator N (see [`SlopeSetup::guess`]).
+#[cfg(test)]
+fn slope_guess(cos_t: f64, sin_t: f64, u: f64) -> (f64, f64) {
+    SlopeSetup::new(cos_t, sin_t).guess(u)
+}
+
+/// C⁻¹(u) at θ (what the tests invert).
+#[cfg(test)]
+fn visible_slope_x(cos_t: f64, sin_t: f64, u: f64) -> f64 {
+    SlopeSetup::new(cos_t, sin_t).invert(u)
 }
 
 /// C⁻¹(u): Householder's iteration of order 3, safeguarded by bisection, in the bracket
@@ -220,18 +316,19 @@ fn slope_guess(cos_t: f64, sin_t: f64, hi: f64, u: f64) -> (f64, f64) {
 /// p = 2 target / (2c + 4k + √((2c + 4k)² − 16 k target)) (no cancellation), and
 /// x̃ = Φ⁻¹(p)/√2. Near the cut-off x̃ = cot θ the density vanishes linearly, and
 /// `N(cot θ) − N(x̃) = k e^{−cot²θ} w² (1 + 4 cot θ w/3 + O(w²))`, w = cot θ − x̃, gives the
-/// guess there (see [`slope_guess`]). Householder's step of order 3 (Householder, "The
+/// guess there (see [`SlopeSetup::guess`]). Householder's step of order 3 (Householder, "The
 /// Numerical Treatment of a Single Nonlinear Equation", 1970:
 /// x − f (6f′² − 3f f″) / (6f′³ − 6f f′ f″ + f² f‴)) converges
 /// quartically, and C's derivatives cost no transcendental function beyond the e^{−x̃²} of f
 /// itself, so the iteration stops after a step below 3·10⁻⁵ (relative): the error it leaves
 /// is of order 10⁻¹⁸ (a bisection step never ends it). Most draws take two evaluations of C.
-fn visible_slope_x(cos_t: f64, sin_t: f64, u: f64) -> f64 {
-    if sin_t == 0.0 {
-        return gaussian_slope(u);
-    }
-    let (mut lo, mut hi) = (-SLOPE_LIMIT, slope_upper(cos_t, sin_t));
-    let (mut x, target) = slope_guess(cos_t, sin_t, hi, u);
+///
+/// This is the case sin θ > 0, from the setup at θ ([`SlopeSetup`]).
+#[inline]
+fn invert_slope_cdf(setup: &SlopeSetup, u: f64) -> f64 {
+    let (cos_t, sin_t) = (setup.cos_t, setup.sin_t);
+    let (mut lo, mut hi) = (-SLOPE_LIMIT, setup.hi);
+    let (mut x, target) = setup.guess(u);
     if x <= lo {
         // C(−8) ≈ 1e-29: u is below it.
         return lo;
@@ -330,7 +427,7 @@ mod tests {
                 let cdf = visible_slope_cdf(c, s, x);
                 assert!((cdf - u).abs() < 1e-15, "θ = {theta}, u = {u}: x = {x}, C = {cdf}");
                 if s > 0.0 {
-                    let (g, _) = slope_guess(c, s, slope_upper(c, s), u);
+                    let (g, _) = slope_guess(c, s, u);
                     guess_error = guess_error.max((visible_slope_cdf(c, s, g) - u).abs());
                 }
             }

@@ -34,7 +34,7 @@ mod ggx;
 pub(crate) mod ggx_kernel;
 mod ndf;
 
-pub use beckmann::Beckmann;
+pub use beckmann::{Beckmann, VisibleSlopes};
 pub use ggx::Ggx;
 pub use ndf::{Alpha, Distribution, Masking, Ndf, VisibleNormalSampler};
 

@@ -4,11 +4,12 @@
 use glam::{DVec2, DVec3};
 use serde::{Deserialize, Serialize};
 
-use crate::batch::{Directions, RgbBatch, SampleBatch, Uniforms, eval_each, pdf_each, sample_each};
+use crate::batch::{Directions, RgbBatch, SampleBatch, Uniforms, eval_each};
 use crate::geometry::reflect_about_normal;
 use crate::microfacet::ggx_kernel::{GgxDraw, GgxKernel};
 use crate::microfacet::{
-    Alpha, Distribution, Masking, MicrofacetDistribution, Ndf, VisibleNormalSampler,
+    Alpha, Beckmann, Distribution, Masking, MicrofacetDistribution, Ndf, VisibleNormalSampler,
+    VisibleSlopes,
 };
 use crate::models::Fresnel;
 use crate::simd::{LANES, Real, V3, load, mask_lanes, store};
@@ -206,7 +207,9 @@ impl Microfacet {
         for i in 0..wi.len() {
             let w = wi.get(i);
             let f = match lambda_o {
-                Some(lambda_o) if w.z > 0.0 => {
+                // As `eval`: a NaN cos θi is not below the horizon (the NaN is kept).
+                Some(_) if w.z <= 0.0 => Rgb::ZERO,
+                Some(lambda_o) => {
                     let h = (w + wo).normalize();
                     let d = self.ndf.d(h);
                     let shape = if d == 0.0 {
@@ -217,21 +220,46 @@ impl Microfacet {
                     };
                     if shape == 0.0 { Rgb::ZERO } else { self.fresnel.eval(wo.dot(h)) * shape }
                 }
-                _ => Rgb::ZERO,
+                None => Rgb::ZERO,
             };
             out.set(i, f * w.z.max0());
         }
     }
 
-    /// [`Brdf::sample`] by the distribution's own sampler, D and Λ (Beckmann).
-    #[inline(never)]
-    fn sample_general(&self, wo: DVec3, u: DVec2) -> Option<BrdfSample> {
+    /// What a Beckmann draw or density at `wo` computes from `wo` alone (`None` below the
+    /// horizon): Λ(wo) and, for visible-normal sampling, the slopes' setup.
+    #[inline]
+    fn general_at(&self, wo: DVec3) -> Option<GeneralAt> {
         if wo.z <= 0.0 {
             return None;
         }
-        let h = match self.sampling {
-            MicrofacetSampling::Ndf => self.ndf.sample_normal(u),
-            _ => self.ndf.sample_visible_normal(self.visible, wo, u),
+        let slopes = match (&self.ndf, self.sampling) {
+            (_, MicrofacetSampling::Ndf) => None,
+            (Ndf::Beckmann(b), _) => Some((*b, b.visible_slopes(wo))),
+            (Ndf::Ggx(_), _) => None,
+        };
+        let lambda_o = self.ndf.lambda(wo);
+        Some(GeneralAt { wo, lambda_o, vndf_den: 4.0 * (1.0 + lambda_o) * wo.z, slopes })
+    }
+
+    /// [`Brdf::sample`] by the distribution's own sampler, D and Λ (Beckmann).
+    #[inline(never)]
+    fn sample_general(&self, wo: DVec3, u: DVec2) -> Option<BrdfSample> {
+        self.sample_general_at(&self.general_at(wo)?, u)
+    }
+
+    /// [`Microfacet::sample_general`] at the `wo` of `at`: the same bits, `wo`'s part
+    /// computed once for a batch (out of line, so that the scalar call and the batch run the
+    /// same code).
+    #[inline(never)]
+    fn sample_general_at(&self, at: &GeneralAt, u: DVec2) -> Option<BrdfSample> {
+        let wo = at.wo;
+        let h = match &at.slopes {
+            Some((b, slopes)) => b.sample_visible_normal_from(slopes, u),
+            None => match self.sampling {
+                MicrofacetSampling::Ndf => self.ndf.sample_normal(u),
+                _ => self.ndf.sample_visible_normal(self.visible, wo, u),
+            },
         };
         let wi = 2.0 * wo.dot(h) * h - wo;
         if wi.z <= 0.0 || wo.dot(h) <= 0.0 {
@@ -243,7 +271,7 @@ impl Microfacet {
         let h = (wi + wo).normalize();
         let c = wo.dot(h);
         let d = self.ndf.d(h);
-        let lambda_o = self.ndf.lambda(wo);
+        let lambda_o = at.lambda_o;
         let lambda_i = self.ndf.lambda(wi);
         match self.sampling {
             MicrofacetSampling::Ndf => {
@@ -253,7 +281,7 @@ impl Microfacet {
                 BrdfSample::from_eval(wi, pdf, f_cos)
             }
             _ => {
-                let pdf = d / (4.0 * (1.0 + lambda_o) * wo.z);
+                let pdf = d / at.vndf_den;
                 if !(pdf > 0.0 && pdf.is_finite()) {
                     return None;
                 }
@@ -270,10 +298,33 @@ impl Microfacet {
         if wi.z <= 0.0 || wo.z <= 0.0 {
             return 0.0;
         }
+        let vndf_den = match self.sampling {
+            MicrofacetSampling::Ndf => 0.0, // unused
+            _ => 4.0 * (1.0 + self.ndf.lambda(wo)) * wo.z,
+        };
+        self.pdf_above(wi, wo, vndf_den)
+    }
+
+    /// [`Microfacet::pdf_general`] at the `wo` of `at` (`None`: `wo` below the horizon),
+    /// Λ(wo) computed once: the same bits.
+    #[inline]
+    fn pdf_general_at(&self, wi: DVec3, at: Option<&GeneralAt>) -> f64 {
+        match at {
+            Some(_) if wi.z <= 0.0 => 0.0,
+            Some(at) => self.pdf_above(wi, at.wo, at.vndf_den),
+            None => 0.0,
+        }
+    }
+
+    /// The density of `wi` above the horizon given the visible-normal density's denominator
+    /// `4 (1 + Λ(wo)) cos θo`; out of line, so that the scalar call and the batch run the same
+    /// code (and give the same bits, down to a NaN's).
+    #[inline(never)]
+    fn pdf_above(&self, wi: DVec3, wo: DVec3, vndf_den: f64) -> f64 {
         let h = (wi + wo).normalize();
         match self.sampling {
             MicrofacetSampling::Ndf => self.ndf.d(h) * h.z / (4.0 * wo.dot(h)),
-            _ => self.ndf.d(h) / (4.0 * (1.0 + self.ndf.lambda(wo)) * wo.z),
+            _ => self.ndf.d(h) / vndf_den,
         }
     }
 
@@ -287,6 +338,20 @@ impl Microfacet {
         let g2 = self.masking.g2(self.ndf.lambda(wi), self.ndf.lambda(wo));
         d * g2 / (4.0 * wi.z * wo.z)
     }
+}
+
+/// A Beckmann model's constants at one `wo` above the horizon (see
+/// [`Microfacet::general_at`]): each the expression the scalar call evaluates, so the batches
+/// built on them are bit for bit the scalar calls.
+#[derive(Clone, Copy, Debug)]
+struct GeneralAt {
+    wo: DVec3,
+    /// Λ(wo).
+    lambda_o: f64,
+    /// 4 (1 + Λ(wo)) cos θo, the visible-normal density's denominator.
+    vndf_den: f64,
+    /// The distribution and its visible slopes' setup at `wo` (visible-normal sampling).
+    slopes: Option<(Beckmann, VisibleSlopes)>,
 }
 
 /// `F(cos_h) · v` per channel, out of line so that the F = 1 path stays small.
@@ -364,9 +429,14 @@ impl Brdf for Microfacet {
         }
     }
 
-    /// GGX four lanes at a time; Beckmann one call at a time.
+    /// GGX four lanes at a time; Beckmann one direction at a time, its Λ(wo) once.
     fn pdf_many(&self, wo: DVec3, wi: &Directions, out: &mut Vec<f64>) {
-        let Some((k, draw)) = self.ggx() else { return pdf_each(self, wo, wi, out) };
+        let Some((k, draw)) = self.ggx() else {
+            let at = self.general_at(wo);
+            out.clear();
+            out.extend(wi.iter().map(|w| self.pdf_general_at(w, at.as_ref())));
+            return;
+        };
         out.resize(wi.len(), 0.0);
         let wo = V3::splat(wo);
         for i in (0..wi.len()).step_by(LANES) {
@@ -374,9 +444,17 @@ impl Brdf for Microfacet {
         }
     }
 
-    /// GGX four lanes at a time; Beckmann one call at a time.
+    /// GGX four lanes at a time; Beckmann one draw at a time, what depends on `wo` alone
+    /// (Λ(wo), the visible slopes' setup) once.
     fn sample_many(&self, wo: DVec3, u: &Uniforms, out: &mut SampleBatch) {
-        let Some((k, draw)) = self.ggx() else { return sample_each(self, wo, u, out) };
+        let Some((k, draw)) = self.ggx() else {
+            out.resize(u.len());
+            let at = self.general_at(wo);
+            for i in 0..u.len() {
+                out.set(i, at.as_ref().and_then(|at| self.sample_general_at(at, u.get(i))));
+            }
+            return;
+        };
         let n = u.len();
         out.resize(n);
         let wo = V3::splat(wo);
