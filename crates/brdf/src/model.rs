@@ -3,7 +3,7 @@
 use glam::{DVec2, DVec3};
 
 use crate::Rgb;
-use crate::batch::{Directions, RgbBatch, SampleBatch, Uniforms};
+use crate::batch::{DirectionDraws, Directions, RgbBatch, SampleBatch, Uniforms};
 use crate::microfacet::MicrofacetDistribution;
 
 /// A bidirectional reflectance distribution function in the local shading frame.
@@ -98,6 +98,17 @@ pub trait Brdf: Send + Sync {
         crate::batch::sample_each(self, wo, u, out)
     }
 
+    /// The directions of [`Brdf::sample_many`] alone, into `out` (resized to `u.len()`): draw
+    /// `i` is bit for bit `sample(wo, u[i])`'s `wi`, and `valid[i]` whether it is `Some` —
+    /// what a test of the sampler counts ([`crate::sampler::BrdfAt`]). The default is
+    /// [`Brdf::sample_many`]'s; a model whose weight costs a large part of its draw
+    /// (Beckmann's Λ(wi)) skips the weight.
+    fn sample_directions_many(&self, wo: DVec3, u: &Uniforms, out: &mut DirectionDraws) {
+        let mut s = SampleBatch::default();
+        self.sample_many(wo, u, &mut s);
+        out.copy_from(&s);
+    }
+
     /// The model's microfacets (distribution, masking, visible-normal sampler), for models
     /// built on microfacet theory: the verifier then runs the checks of the field on them
     /// (normalization of D, the projected-area identity, the visible-normal sampler, the
@@ -183,6 +194,7 @@ macro_rules! forward_brdf {
             fn eval_cos_many(&self, wo: DVec3, wi: &Directions, out: &mut RgbBatch) { (**self).eval_cos_many(wo, wi, out) }
             fn pdf_many(&self, wo: DVec3, wi: &Directions, out: &mut Vec<f64>) { (**self).pdf_many(wo, wi, out) }
             fn sample_many(&self, wo: DVec3, u: &Uniforms, out: &mut SampleBatch) { (**self).sample_many(wo, u, out) }
+            fn sample_directions_many(&self, wo: DVec3, u: &Uniforms, out: &mut DirectionDraws) { (**self).sample_directions_many(wo, u, out) }
             fn microfacet(&self) -> Option<&dyn MicrofacetDistribution> { (**self).microfacet() }
             fn albedo_estimate(&self, wo: DVec3) -> Option<f64> { (**self).albedo_estimate(wo) }
         }

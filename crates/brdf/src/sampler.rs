@@ -18,7 +18,7 @@
 
 use glam::{DVec2, DVec3};
 
-use crate::batch::{DirectionDraws, SampleBatch, Uniforms};
+use crate::batch::{DirectionDraws, Uniforms};
 use crate::{Brdf, IncidentGrid, LobeHint};
 
 /// Unit directions drawn from explicit uniform numbers `u ∈ [0,1)²`, with the solid-angle
@@ -98,11 +98,10 @@ impl<B: Brdf + ?Sized> DirectionSampler for BrdfAt<'_, B> {
         self.model.pdf(w, self.wo)
     }
 
-    /// The model's [`Brdf::sample_many`] (its directions and validity).
+    /// The model's [`Brdf::sample_directions_many`] (the directions and validity of its
+    /// [`Brdf::sample_many`]).
     fn sample_many(&self, u: &Uniforms, out: &mut DirectionDraws) {
-        let mut s = SampleBatch::default();
-        self.model.sample_many(self.wo, u, &mut s);
-        out.copy_from(&s);
+        self.model.sample_directions_many(self.wo, u, out);
     }
 
     fn lobe(&self) -> Option<LobeHint> {

@@ -1,4 +1,5 @@
-//! The batch methods (`eval_many`, `eval_cos_many`, `pdf_many`, `sample_many`) give, element
+//! The batch methods (`eval_many`, `eval_cos_many`, `pdf_many`, `sample_many`,
+//! `sample_directions_many`) give, element
 //! by element, exactly the bits of the scalar calls, for every built-in model (vectorised or
 //! not) and through the forwarding impls (`&T`, `Box<T>`, `Arc<T>`); and the comparison itself
 //! catches a batch that is one ulp off.
@@ -8,7 +9,7 @@
 use std::path::PathBuf;
 use std::sync::Arc;
 
-use brdf::batch::{Directions, RgbBatch, SampleBatch, Uniforms};
+use brdf::batch::{DirectionDraws, Directions, RgbBatch, SampleBatch, Uniforms};
 use brdf::geometry::spherical_direction;
 use brdf::measured::Merl;
 use brdf::spec::ModelSpec;
@@ -108,6 +109,7 @@ fn compare(m: &dyn Brdf) -> Result<(), String> {
     let (wi, u) = (incident(), uniforms());
     let (mut f, mut fc, mut p, mut s) =
         (RgbBatch::default(), RgbBatch::default(), Vec::new(), SampleBatch::default());
+    let mut d = DirectionDraws::default();
     for wo in outgoing() {
         m.eval_many(wo, &wi, &mut f);
         m.eval_cos_many(wo, &wi, &mut fc);
@@ -139,6 +141,10 @@ fn compare(m: &dyn Brdf) -> Result<(), String> {
                 ));
             }
         }
+        m.sample_directions_many(wo, &u, &mut d);
+        if d.len() != u.len() {
+            return Err(format!("{}: wrong direction batch length at wo {wo}", m.name()));
+        }
         for i in 0..u.len() {
             let scalar = m.sample(wo, u.get(i));
             if !same_sample(s.get(i), scalar) {
@@ -147,6 +153,15 @@ fn compare(m: &dyn Brdf) -> Result<(), String> {
                     m.name(),
                     u.get(i),
                     s.get(i)
+                ));
+            }
+            let wi = scalar.map(|s| s.wi.to_array().map(f64::to_bits));
+            if d.get(i).map(|w| w.to_array().map(f64::to_bits)) != wi {
+                return Err(format!(
+                    "{}: sample direction at u {} wo {wo}: {:?} vs {scalar:?}",
+                    m.name(),
+                    u.get(i),
+                    d.get(i)
                 ));
             }
         }
@@ -274,9 +289,31 @@ fn a_batch_one_ulp_off_is_caught() {
             }
         }
     }
+    /// Its directions moved by one ulp in one draw, the full samples right.
+    struct DirectionOff<M>(M);
+    impl<M: Brdf> Brdf for DirectionOff<M> {
+        fn name(&self) -> String {
+            "direction off by one".into()
+        }
+        fn eval(&self, wi: DVec3, wo: DVec3) -> Rgb {
+            self.0.eval(wi, wo)
+        }
+        fn sample(&self, wo: DVec3, u: DVec2) -> Option<BrdfSample> {
+            self.0.sample(wo, u)
+        }
+        fn pdf(&self, wi: DVec3, wo: DVec3) -> f64 {
+            self.0.pdf(wi, wo)
+        }
+        fn sample_directions_many(&self, wo: DVec3, u: &Uniforms, out: &mut DirectionDraws) {
+            self.0.sample_directions_many(wo, u, out);
+            out.w.x[5] = f64::from_bits(out.w.x[5].to_bits() + 1);
+        }
+    }
     let m = brdf::Lambertian::new(Rgb::splat(0.5)).unwrap();
     let e = compare(&OffByOne(m, false)).unwrap_err();
     assert!(e.contains("eval at"), "{e}");
     let e = compare(&OffByOne(m, true)).unwrap_err();
     assert!(e.contains("sample at"), "{e}");
+    let e = compare(&DirectionOff(m)).unwrap_err();
+    assert!(e.contains("sample direction at"), "{e}");
 }

@@ -4,7 +4,7 @@
 use glam::{DVec2, DVec3};
 use serde::{Deserialize, Serialize};
 
-use crate::batch::{Directions, RgbBatch, SampleBatch, Uniforms, eval_each};
+use crate::batch::{DirectionDraws, Directions, RgbBatch, SampleBatch, Uniforms, eval_each};
 use crate::geometry::reflect_about_normal;
 use crate::microfacet::ggx_kernel::{GgxDraw, GgxKernel};
 use crate::microfacet::{
@@ -253,6 +253,32 @@ impl Microfacet {
     /// same code).
     #[inline(never)]
     fn sample_general_at(&self, at: &GeneralAt, u: DVec2) -> Option<BrdfSample> {
+        let (wi, h, d) = self.draw_general_at(at, u)?;
+        let wo = at.wo;
+        let c = wo.dot(h);
+        let lambda_o = at.lambda_o;
+        let lambda_i = self.ndf.lambda(wi);
+        match self.sampling {
+            MicrofacetSampling::Ndf => {
+                let pdf = d * h.z / (4.0 * c);
+                let g2 = self.masking.g2(lambda_i, lambda_o);
+                let f_cos = self.fresnel.eval(c) * (d * g2 / (4.0 * wo.z));
+                BrdfSample::from_eval(wi, pdf, f_cos)
+            }
+            _ => {
+                let pdf = visible_pdf(d, at)?;
+                // f cos θi / pdf = F G2 / G1(wo), in closed form.
+                let ratio = self.masking.g2_over_g1o(lambda_i, lambda_o);
+                Some(BrdfSample { wi, pdf, weight: self.fresnel.eval(c) * ratio })
+            }
+        }
+    }
+
+    /// The draw of [`Microfacet::sample_general_at`] up to its density: wi, h' =
+    /// normalize(wi + wo) and D(h'); `None` when wi is not above the horizon or h faces away
+    /// from wo.
+    #[inline(always)]
+    fn draw_general_at(&self, at: &GeneralAt, u: DVec2) -> Option<(DVec3, DVec3, f64)> {
         let wo = at.wo;
         let h = match &at.slopes {
             Some((b, slopes)) => b.sample_visible_normal_from(slopes, u),
@@ -269,26 +295,21 @@ impl Microfacet {
         // compute them: at grazing wo the drawn h and h' differ by rounding amplified by
         // 1/(wo·h), and the sample must agree with `pdf(wi, wo)`.
         let h = (wi + wo).normalize();
-        let c = wo.dot(h);
-        let d = self.ndf.d(h);
-        let lambda_o = at.lambda_o;
-        let lambda_i = self.ndf.lambda(wi);
-        match self.sampling {
-            MicrofacetSampling::Ndf => {
-                let pdf = d * h.z / (4.0 * c);
-                let g2 = self.masking.g2(lambda_i, lambda_o);
-                let f_cos = self.fresnel.eval(c) * (d * g2 / (4.0 * wo.z));
-                BrdfSample::from_eval(wi, pdf, f_cos)
-            }
-            _ => {
-                let pdf = d / at.vndf_den;
-                if !(pdf > 0.0 && pdf.is_finite()) {
-                    return None;
-                }
-                // f cos θi / pdf = F G2 / G1(wo), in closed form.
-                let ratio = self.masking.g2_over_g1o(lambda_i, lambda_o);
-                Some(BrdfSample { wi, pdf, weight: self.fresnel.eval(c) * ratio })
-            }
+        Some((wi, h, self.ndf.d(h)))
+    }
+
+    /// [`Brdf::sample_directions_many`] of a Beckmann model sampled by visible normals: the
+    /// draws of [`Microfacet::sample_general_at`] and their validity (the density positive and
+    /// finite) without the weight and its Λ(wi).
+    fn visible_directions_many(&self, wo: DVec3, u: &Uniforms, out: &mut DirectionDraws) {
+        out.resize(u.len());
+        let at = self.general_at(wo);
+        for i in 0..u.len() {
+            let draw = at.as_ref().and_then(|at| {
+                let (wi, _, d) = self.draw_general_at(at, u.get(i))?;
+                visible_pdf(d, at).map(|_| wi)
+            });
+            out.set(i, draw);
         }
     }
 
@@ -352,6 +373,14 @@ struct GeneralAt {
     vndf_den: f64,
     /// The distribution and its visible slopes' setup at `wo` (visible-normal sampling).
     slopes: Option<(Beckmann, VisibleSlopes)>,
+}
+
+/// The visible-normal density D(h')/(4 (1 + Λ(wo)) cos θo) of a Beckmann draw, `None` when it
+/// is not positive and finite (the draw then fails).
+#[inline(always)]
+fn visible_pdf(d: f64, at: &GeneralAt) -> Option<f64> {
+    let pdf = d / at.vndf_den;
+    (pdf > 0.0 && pdf.is_finite()).then_some(pdf)
 }
 
 /// `F(cos_h) · v` per channel, out of line so that the F = 1 path stays small.
@@ -471,6 +500,21 @@ impl Brdf for Microfacet {
             let lanes = mask_lanes(valid);
             let end = (i + LANES).min(n);
             out.valid[i..end].copy_from_slice(&lanes[..end - i]);
+        }
+    }
+
+    /// Beckmann by visible normals without the weights (their Λ(wi): an erfc and an exponential);
+    /// the others as [`Brdf::sample_many`].
+    fn sample_directions_many(&self, wo: DVec3, u: &Uniforms, out: &mut DirectionDraws) {
+        match (&self.ndf, self.sampling) {
+            (Ndf::Beckmann(_), MicrofacetSampling::Vndf) => {
+                self.visible_directions_many(wo, u, out)
+            }
+            _ => {
+                let mut s = SampleBatch::default();
+                self.sample_many(wo, u, &mut s);
+                out.copy_from(&s);
+            }
         }
     }
 
