@@ -1,4 +1,5 @@
-//! The batch methods (`eval_many`, `eval_cos_many`, `pdf_many`, `sample_many`) give, element
+//! The batch methods (`eval_many`, `eval_cos_many`, `pdf_many`, `sample_many`,
+//! `sample_directions_many`) give, element
 //! by element, exactly the bits of the scalar calls, for every built-in model (vectorised or
 //! not) and through the forwarding impls (`&T`, `Box<T>`, `Arc<T>`); and the comparison itself
 //! catches a batch that is one ulp off.
@@ -8,7 +9,7 @@
 use std::path::PathBuf;
 use std::sync::Arc;
 
-use brdf::batch::{Directions, RgbBatch, SampleBatch, Uniforms};
+use brdf::batch::{DirectionDraws, Directions, RgbBatch, SampleBatch, Uniforms};
 use brdf::geometry::spherical_direction;
 use brdf::measured::Merl;
 use brdf::spec::ModelSpec;
@@ -18,7 +19,8 @@ use glam::{DVec2, DVec3};
 
 /// Directions over the whole sphere (a spiral, so the count is not a multiple of 4), plus the
 /// pole, the horizon (z = ±0, 6e-17), grazing and below-horizon directions, the mirror
-/// directions of the outgoing set and a non-unit and a NaN vector.
+/// directions of the outgoing set, a non-unit vector, and vectors with a NaN x and a NaN z
+/// (a batch must keep the NaN the scalar call returns, not clip it to 0).
 fn incident() -> Directions {
     let n = 1001;
     let mut d: Directions = (0..n)
@@ -39,6 +41,7 @@ fn incident() -> Directions {
         spherical_direction(1e-9, 1.0),
         DVec3::new(0.3, 0.2, 0.5),
         DVec3::new(f64::NAN, 0.0, 0.5),
+        DVec3::new(0.0, 0.3, f64::NAN),
     ] {
         d.push(w);
     }
@@ -106,6 +109,7 @@ fn compare(m: &dyn Brdf) -> Result<(), String> {
     let (wi, u) = (incident(), uniforms());
     let (mut f, mut fc, mut p, mut s) =
         (RgbBatch::default(), RgbBatch::default(), Vec::new(), SampleBatch::default());
+    let mut d = DirectionDraws::default();
     for wo in outgoing() {
         m.eval_many(wo, &wi, &mut f);
         m.eval_cos_many(wo, &wi, &mut fc);
@@ -137,6 +141,10 @@ fn compare(m: &dyn Brdf) -> Result<(), String> {
                 ));
             }
         }
+        m.sample_directions_many(wo, &u, &mut d);
+        if d.len() != u.len() {
+            return Err(format!("{}: wrong direction batch length at wo {wo}", m.name()));
+        }
         for i in 0..u.len() {
             let scalar = m.sample(wo, u.get(i));
             if !same_sample(s.get(i), scalar) {
@@ -145,6 +153,15 @@ fn compare(m: &dyn Brdf) -> Result<(), String> {
                     m.name(),
                     u.get(i),
                     s.get(i)
+                ));
+            }
+            let wi = scalar.map(|s| s.wi.to_array().map(f64::to_bits));
+            if d.get(i).map(|w| w.to_array().map(f64::to_bits)) != wi {
+                return Err(format!(
+                    "{}: sample direction at u {} wo {wo}: {:?} vs {scalar:?}",
+                    m.name(),
+                    u.get(i),
+                    d.get(i)
                 ));
             }
         }
@@ -178,10 +195,15 @@ fn builtin_models() -> Vec<Box<dyn Brdf>> {
         brdf::spec::load_model_file(&data("data/models/phong10-table.ron")).unwrap(),
     ];
     // The microfacet models: GGX's kernels (every sampler, masking and Fresnel), and
-    // Beckmann through the default loops (eval_cos_many: its own loop, Λ(wo) once).
-    for (d, s) in
-        [("GGX", "Vndf"), ("GGX", "VndfSphericalCap"), ("GGX", "Ndf"), ("Beckmann", "Vndf")]
-    {
+    // Beckmann's loops with what depends on wo alone computed once (Λ(wo); the visible
+    // slopes' setup), both of its samplers.
+    for (d, s) in [
+        ("GGX", "Vndf"),
+        ("GGX", "VndfSphericalCap"),
+        ("GGX", "Ndf"),
+        ("Beckmann", "Vndf"),
+        ("Beckmann", "Ndf"),
+    ] {
         for alpha in ["0.3", "(0.2, 0.7)", "0.01", "2.5"] {
             for masking in ["HeightCorrelated", "Separable"] {
                 for fresnel in [
@@ -267,9 +289,31 @@ fn a_batch_one_ulp_off_is_caught() {
             }
         }
     }
+    /// Its directions moved by one ulp in one draw, the full samples right.
+    struct DirectionOff<M>(M);
+    impl<M: Brdf> Brdf for DirectionOff<M> {
+        fn name(&self) -> String {
+            "direction off by one".into()
+        }
+        fn eval(&self, wi: DVec3, wo: DVec3) -> Rgb {
+            self.0.eval(wi, wo)
+        }
+        fn sample(&self, wo: DVec3, u: DVec2) -> Option<BrdfSample> {
+            self.0.sample(wo, u)
+        }
+        fn pdf(&self, wi: DVec3, wo: DVec3) -> f64 {
+            self.0.pdf(wi, wo)
+        }
+        fn sample_directions_many(&self, wo: DVec3, u: &Uniforms, out: &mut DirectionDraws) {
+            self.0.sample_directions_many(wo, u, out);
+            out.w.x[5] = f64::from_bits(out.w.x[5].to_bits() + 1);
+        }
+    }
     let m = brdf::Lambertian::new(Rgb::splat(0.5)).unwrap();
     let e = compare(&OffByOne(m, false)).unwrap_err();
     assert!(e.contains("eval at"), "{e}");
     let e = compare(&OffByOne(m, true)).unwrap_err();
     assert!(e.contains("sample at"), "{e}");
+    let e = compare(&DirectionOff(m)).unwrap_err();
+    assert!(e.contains("sample direction at"), "{e}");
 }
