@@ -291,21 +291,27 @@ impl AzimuthWarp {
         ((1.0 + self.flattest * self.flattest * half_kappa) / (1.0 + half_kappa)).sqrt()
     }
 
-    /// The inverse of the warp about ψ: t with `atan2(r sin t, cos t) = x` (x = φ − ψ), the
-    /// branch within π/2 of x (t and x agree at multiples of π/2), increasing in x.
-    fn parameter(r: f64, x: f64) -> f64 {
-        let (s, c) = x.sin_cos();
-        let t = s.atan2(r * c);
+    /// The inverse of the warp about ψ: t with `atan2(r sin t, cos t) = x` (x = φ − ψ, given
+    /// with its sine and cosine), the branch within π/2 of x (t and x agree at multiples of
+    /// π/2), increasing in x.
+    #[inline]
+    fn parameter(r: f64, x: f64, sin_x: f64, cos_x: f64) -> f64 {
+        let t = sin_x.atan2(r * cos_x);
         t + std::f64::consts::TAU * ((x - t) / std::f64::consts::TAU).round()
     }
 
     /// The middle and half-width in t of the arc |φ| < `half` (the whole circle when
     /// `half ≥ π`: t over (−π, π], a period).
+    #[inline]
     fn span(&self, r: f64, half: f64) -> (f64, f64) {
         if half >= PI {
             return (0.0, PI);
         }
-        let (lo, hi) = (Self::parameter(r, -half - self.psi), Self::parameter(r, half - self.psi));
+        // sin and cos of ±half − ψ by the angle-difference formulas: one sin_cos per row.
+        let (sh, ch) = half.sin_cos();
+        let (sp, cp) = (self.sin_psi, self.cos_psi);
+        let lo = Self::parameter(r, -half - self.psi, -sh * cp - ch * sp, ch * cp - sh * sp);
+        let hi = Self::parameter(r, half - self.psi, sh * cp - ch * sp, ch * cp + sh * sp);
         (0.5 * (lo + hi), 0.5 * (hi - lo))
     }
 
@@ -314,10 +320,13 @@ impl AzimuthWarp {
     fn azimuth(&self, r: f64, t: f64) -> (f64, f64, f64) {
         let (s, c) = t.sin_cos();
         let (x, y) = (c, r * s);
-        let n2 = x * x + y * y;
-        let inv = n2.sqrt().recip();
+        let inv = (x * x + y * y).sqrt().recip();
         let (cx, sx) = (x * inv, y * inv);
-        (cx * self.cos_psi - sx * self.sin_psi, sx * self.cos_psi + cx * self.sin_psi, r / n2)
+        (
+            cx * self.cos_psi - sx * self.sin_psi,
+            sx * self.cos_psi + cx * self.sin_psi,
+            r * inv * inv,
+        )
     }
 }
 
