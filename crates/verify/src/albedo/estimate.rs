@@ -39,16 +39,9 @@ pub struct Effort {
 
 impl Effort {
     /// The scan's: thousands of directions, each a few thousand evaluations.
-    ///
-    /// The check rule has 5 points, not 4: the error bound is the cells' safety factor (10)
-    /// times |I₆ − I₅|, about ten times the 5-point rule's error, and an albedo near the
-    /// ceiling needs it below 1e-6 — with a 4-point check the cells were split until that
-    /// rule alone reached it (Beckmann (0.05, 0.2), the anisotropic scan and settling:
-    /// 75 M → 41 M evaluations; GGX α = 0.01's isotropic scan 2.31 M → 1.79 M, settled
-    /// points 50 → 32; Phong n = 100: 0.246 M → 0.262 M).
     pub const SCAN: Effort = Effort {
         rel_tol: 1e-7,
-        orders: (6, 5),
+        orders: (6, 4),
         grid_orders: (3, 2),
         depth: 6,
         max_evaluations: 20_000,
