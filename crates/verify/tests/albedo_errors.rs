@@ -50,8 +50,8 @@ fn models() -> Vec<Case> {
             ),
             None,
         ),
-        // Elongated lobes (4:1 and 3:1), whose cells have their azimuth warped along the
-        // ellipse (`brdf::Elongation`).
+        // An elongated lobe (4:1), whose cells have their azimuth warped along its ellipse
+        // (`brdf::Elongation`), and an anisotropic lobe that declares none (3:1).
         (
             brdf::spec::load_model("Microfacet(distribution: Beckmann, alpha: (0.05, 0.2))")
                 .unwrap(),

@@ -298,14 +298,19 @@ impl Ndf {
     }
 
     /// The elliptical cross-section of the BRDF lobe around the mirror direction of `wo`
-    /// ([`crate::Elongation::of_slopes`], with the slope widths of [`Ndf::lobe_width`]: GGX
-    /// 0.533 α, Beckmann α/√2 per axis); `None` for an isotropic distribution.
+    /// ([`crate::Elongation::of_slopes`], with Beckmann's slope widths α/√2 per axis); `None`
+    /// for an isotropic distribution, and for GGX: its heavy-tailed lobe is not peaked in the
+    /// azimuth far from its axis as a Gaussian one is, and the warped cells of the max-albedo
+    /// search saved 17 % of GGX (0.1, 0.4)'s evaluations but cost 13–15 % more CPU time
+    /// (measured against main, `brdfkit verify`), while Beckmann (0.05, 0.2)'s fell by 35–39 %.
     pub fn elongation(&self, wo: DVec3) -> Option<crate::Elongation> {
         let (x, y) = self.alpha();
-        let k = match self {
-            Ndf::Ggx(_) => 0.533,
-            Ndf::Beckmann(_) => std::f64::consts::FRAC_1_SQRT_2,
-        };
-        crate::Elongation::of_slopes(wo, k * x, k * y)
+        match self {
+            Ndf::Ggx(_) => None,
+            Ndf::Beckmann(_) => {
+                let k = std::f64::consts::FRAC_1_SQRT_2;
+                crate::Elongation::of_slopes(wo, k * x, k * y)
+            }
+        }
     }
 }

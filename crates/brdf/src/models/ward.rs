@@ -249,13 +249,11 @@ impl Brdf for Ward {
         }
         // e^(−tan²θh/α²) falls to e^(−1/2) at tan θh = α/√2, and wi moves twice as far as h.
         let width = (std::f64::consts::SQRT_2 * self.ax.max(self.ay)).min(FRAC_PI_2);
-        // The slopes' e^(−1/2) widths are α/√2 per axis, and the lobe is as elongated.
-        let elongation = crate::Elongation::of_slopes(
-            wo,
-            std::f64::consts::FRAC_1_SQRT_2 * self.ax,
-            std::f64::consts::FRAC_1_SQRT_2 * self.ay,
-        );
-        Some(LobeHint { axis: reflect_about_normal(wo), width, elongation })
+        // No `Elongation` (the slopes' widths α/√2 per axis would give it): with it, the
+        // max-albedo search of Ward (0.1, 0.3) spent 11 % fewer evaluations but 15–22 % more
+        // CPU time (a cheap model pays the warped cells' cost per point; measured against
+        // main, `brdfkit verify`).
+        Some(LobeHint::round(reflect_about_normal(wo), width))
     }
 
     fn is_isotropic(&self) -> bool {
