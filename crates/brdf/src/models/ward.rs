@@ -252,7 +252,7 @@ impl Brdf for Ward {
         // No `Elongation` (the slopes' widths α/√2 per axis would give it): with it, the
         // max-albedo search of Ward (0.1, 0.3) spent 11 % fewer evaluations but 15–22 % more
         // CPU time (a cheap model pays the warped cells' cost per point; measured against
-        // main, `brdfkit verify`).
+        // main, `brdfkit verify`, the scan's check rule then at 5 points).
         Some(LobeHint::round(reflect_about_normal(wo), width))
     }
 
