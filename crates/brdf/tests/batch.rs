@@ -258,11 +258,22 @@ fn forwarding_impls_batch_bit_for_bit() {
     compare(&Arc::new(m)).unwrap();
 }
 
-/// A model whose batch eval is one ulp off in one lane, and one whose batch sampler drops a
-/// draw: the comparison must reject both.
+/// A model whose batch eval is one ulp off in one lane, one whose batch sampler drops a draw,
+/// and one whose batch directions are one ulp off in one draw: the comparison must reject
+/// each.
 #[test]
 fn a_batch_one_ulp_off_is_caught() {
-    struct OffByOne<M>(M, bool);
+    /// Which batch method is wrong.
+    #[derive(Clone, Copy)]
+    enum Fault {
+        /// `eval_many` one ulp off in one lane.
+        Eval,
+        /// `sample_many` drops a draw.
+        Draw,
+        /// `sample_directions_many` one ulp off in one draw, the full samples right.
+        Direction,
+    }
+    struct OffByOne<M>(M, Fault);
     impl<M: Brdf> Brdf for OffByOne<M> {
         fn name(&self) -> String {
             "off by one".into()
@@ -278,42 +289,28 @@ fn a_batch_one_ulp_off_is_caught() {
         }
         fn eval_many(&self, wo: DVec3, wi: &Directions, out: &mut RgbBatch) {
             self.0.eval_many(wo, wi, out);
-            if !self.1 {
+            if let Fault::Eval = self.1 {
                 out.g[3] = f64::from_bits(out.g[3].to_bits() + 1);
             }
         }
         fn sample_many(&self, wo: DVec3, u: &Uniforms, out: &mut SampleBatch) {
             self.0.sample_many(wo, u, out);
-            if self.1 {
+            if let Fault::Draw = self.1 {
                 out.set(17, None);
             }
         }
-    }
-    /// Its directions moved by one ulp in one draw, the full samples right.
-    struct DirectionOff<M>(M);
-    impl<M: Brdf> Brdf for DirectionOff<M> {
-        fn name(&self) -> String {
-            "direction off by one".into()
-        }
-        fn eval(&self, wi: DVec3, wo: DVec3) -> Rgb {
-            self.0.eval(wi, wo)
-        }
-        fn sample(&self, wo: DVec3, u: DVec2) -> Option<BrdfSample> {
-            self.0.sample(wo, u)
-        }
-        fn pdf(&self, wi: DVec3, wo: DVec3) -> f64 {
-            self.0.pdf(wi, wo)
-        }
         fn sample_directions_many(&self, wo: DVec3, u: &Uniforms, out: &mut DirectionDraws) {
             self.0.sample_directions_many(wo, u, out);
-            out.w.x[5] = f64::from_bits(out.w.x[5].to_bits() + 1);
+            if let Fault::Direction = self.1 {
+                out.w.x[5] = f64::from_bits(out.w.x[5].to_bits() + 1);
+            }
         }
     }
     let m = brdf::Lambertian::new(Rgb::splat(0.5)).unwrap();
-    let e = compare(&OffByOne(m, false)).unwrap_err();
+    let e = compare(&OffByOne(m, Fault::Eval)).unwrap_err();
     assert!(e.contains("eval at"), "{e}");
-    let e = compare(&OffByOne(m, true)).unwrap_err();
+    let e = compare(&OffByOne(m, Fault::Draw)).unwrap_err();
     assert!(e.contains("sample at"), "{e}");
-    let e = compare(&DirectionOff(m)).unwrap_err();
+    let e = compare(&OffByOne(m, Fault::Direction)).unwrap_err();
     assert!(e.contains("sample direction at"), "{e}");
 }
