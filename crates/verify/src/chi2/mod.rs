@@ -206,15 +206,13 @@ impl<'a> Chi2Test<'a> {
                 (Chart::grid(&grid, rows * cols), hint.map(|h| h.axis))
             }
             ChartKind::Lobe => {
-                let lobe = found;
-                let h = lobe.unwrap_or(brdf::LobeHint::round(DVec3::Z, FRAC_PI_2));
-                (Chart::lobe(h, rows, cols), lobe.map(|h| h.axis))
+                let h = found.unwrap_or(brdf::LobeHint::round(DVec3::Z, FRAC_PI_2));
+                (Chart::lobe(h, rows, cols), found.map(|h| h.axis))
             }
             ChartKind::EqualCount => {
-                let lobe = found;
-                let (axis, width) = lobe.map_or((DVec3::Z, FRAC_PI_2), |h| (h.axis, h.width));
+                let (axis, width) = found.map_or((DVec3::Z, FRAC_PI_2), |h| (h.axis, h.width));
                 let pdf = |w: DVec3| sampler.pdf(w);
-                (Chart::equal_count(&pdf, axis, width, rows, cols), lobe.map(|h| h.axis))
+                (Chart::equal_count(&pdf, axis, width, rows, cols), found.map(|h| h.axis))
             }
         };
         Ok(Chi2Test { sampler, config: *config, chart, width_axis: axis, pdf_integral: None })
