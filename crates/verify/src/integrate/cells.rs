@@ -32,6 +32,8 @@ use std::collections::BinaryHeap;
 #[cfg(test)]
 use brdf::Rgb;
 use brdf::batch::{Directions, RgbBatch};
+use brdf::simd::trig::sin_cos_turns;
+use brdf::simd::{LANES, V3, f64x4, load, store};
 use brdf::{Elongation, IncidentGrid};
 use std::f64::consts::PI;
 
@@ -176,40 +178,95 @@ impl Cells {
         }
     }
 
-    /// The direction at (u, v) of a row and the Jacobian dω/(du dv).
+    /// The angle of the point at v of a row — φ in the lobe frame, the warp's parameter t, or
+    /// the grid's φ — and its Jacobian dω/(du dv), without the warp's dφ/dt, which
+    /// [`Cells::directions`] multiplies in.
     ///
     /// On an arc cut by the horizon, φ = φ*·ψ(v) with ψ(v) = (3v − v³)/2, whose derivative
     /// vanishes at the arc's ends: where wo grazes, f·cos θi of a microfacet model changes
     /// over a distance ~cos θo from the horizon (masking, Λ(wi) against Λ(wo)), and ψ moves
     /// that scale to its square root in v, where the rules resolve it.
     #[inline]
-    fn point(&self, row: &Row, v: f64) -> (DVec3, f64) {
+    fn angle(&self, row: &Row, v: f64) -> (f64, f64) {
         match self {
-            Cells::Lobe { frame, warp: None, .. } => {
-                let (phi, dphi) = if row.half < PI {
-                    let (p, d) = (0.5 * v * (3.0 - v * v), 1.5 * (1.0 - v * v));
-                    (row.half * p, row.half * d)
+            Cells::Lobe { .. } => {
+                let (p, d) = if row.half < PI {
+                    (0.5 * v * (3.0 - v * v), 1.5 * (1.0 - v * v))
                 } else {
-                    (row.half * v, row.half)
+                    (v, 1.0)
                 };
-                (frame.direction(row.cos, row.sin, phi), row.jacobian * dphi)
+                (row.mid + row.span * p, row.jacobian * row.span * d)
             }
-            Cells::Lobe { frame, warp: Some(w), .. } => {
-                let (t, dt) = if row.half < PI {
-                    let (p, d) = (0.5 * v * (3.0 - v * v), 1.5 * (1.0 - v * v));
-                    (row.mid + row.span * p, row.span * d)
-                } else {
-                    (row.mid + row.span * v, row.span)
-                };
-                let (cos_phi, sin_phi, dphi_dt) = w.azimuth(row.ratio, t);
-                let w = frame.direction_cs(row.cos, row.sin, cos_phi, sin_phi);
-                (w, row.jacobian * dt * dphi_dt)
-            }
-            Cells::Grid { .. } => {
-                let (sp, cp) = v.sin_cos();
-                (DVec3::new(row.sin * cp, row.sin * sp, row.cos), row.jacobian)
-            }
+            Cells::Grid { .. } => (v, row.jacobian),
         }
+    }
+
+    /// The directions of the points in `rows` into `points`, the warp's dφ/dt multiplied into
+    /// `weights`: four lanes at a time, the sine and cosine by
+    /// [`brdf::simd::trig::sin_cos_turns`] (within 2 ulp of sin 2πu and cos 2πu, the angle
+    /// rounded once to turns).
+    fn directions(&self, rows: &RowPoints, points: &mut Directions, weights: &mut [f64]) {
+        let n = rows.angle.len();
+        points.resize(n);
+        let to_turns = f64x4::splat(0.5 * std::f64::consts::FRAC_1_PI);
+        for i in (0..n).step_by(LANES) {
+            let (ca, sa) = (load(&rows.cos, i, 1.0), load(&rows.sin, i, 0.0));
+            let (sp, cp) = sin_cos_turns(load(&rows.angle, i, 0.0) * to_turns);
+            let w = match self {
+                Cells::Lobe { frame, warp, .. } => {
+                    let (cos_phi, sin_phi) = match warp {
+                        None => (cp, sp),
+                        Some(w) => {
+                            // φ = ψ + atan2(r sin t, cos t), dφ/dt = r / (cos² t + r² sin² t).
+                            let r = load(&rows.ratio, i, 1.0);
+                            let y = r * sp;
+                            let inv = f64x4::splat(1.0) / (cp * cp + y * y).sqrt();
+                            let (cx, sx) = (cp * inv, y * inv);
+                            let (cps, sps) = (f64x4::splat(w.cos_psi), f64x4::splat(w.sin_psi));
+                            let jac = load(weights, i, 0.0) * (r * inv * inv);
+                            store(weights, i, jac);
+                            (cx * cps - sx * sps, sx * cps + cx * sps)
+                        }
+                    };
+                    let (s, t, axis) = frame.basis();
+                    let (s, t, axis) = (V3::splat(s), V3::splat(t), V3::splat(axis));
+                    let dir =
+                        |a: f64x4, b: f64x4, c: f64x4| ca * a + sa * (cos_phi * b + sin_phi * c);
+                    V3::new(dir(axis.x, s.x, t.x), dir(axis.y, s.y, t.y), dir(axis.z, s.z, t.z))
+                }
+                Cells::Grid { .. } => V3::new(sa * cp, sa * sp, ca),
+            };
+            store(&mut points.x, i, w.x);
+            store(&mut points.y, i, w.y);
+            store(&mut points.z, i, w.z);
+        }
+    }
+}
+
+/// What [`Cells::directions`] needs of each point: its row's cos and sin of α (or θ) and warp
+/// ratio, and its angle (see [`Cells::angle`]).
+#[derive(Default)]
+struct RowPoints {
+    cos: Vec<f64>,
+    sin: Vec<f64>,
+    ratio: Vec<f64>,
+    angle: Vec<f64>,
+}
+
+impl RowPoints {
+    fn clear(&mut self) {
+        self.cos.clear();
+        self.sin.clear();
+        self.ratio.clear();
+        self.angle.clear();
+    }
+
+    #[inline]
+    fn push(&mut self, row: &Row, angle: f64) {
+        self.cos.push(row.cos);
+        self.sin.push(row.sin);
+        self.ratio.push(row.ratio);
+        self.angle.push(angle);
     }
 }
 
@@ -314,20 +371,6 @@ impl AzimuthWarp {
         let hi = Self::parameter(r, half - self.psi, sh * cp - ch * sp, ch * cp + sh * sp);
         (0.5 * (lo + hi), 0.5 * (hi - lo))
     }
-
-    /// cos φ, sin φ and dφ/dt at t.
-    #[inline]
-    fn azimuth(&self, r: f64, t: f64) -> (f64, f64, f64) {
-        let (s, c) = t.sin_cos();
-        let (x, y) = (c, r * s);
-        let inv = (x * x + y * y).sqrt().recip();
-        let (cx, sx) = (x * inv, y * inv);
-        (
-            cx * self.cos_psi - sx * self.sin_psi,
-            sx * self.cos_psi + cx * self.sin_psi,
-            r * inv * inv,
-        )
-    }
 }
 
 /// A cell in the coordinates of its panel.
@@ -369,10 +412,11 @@ struct Integrator<'a, F: ?Sized> {
     check_rule: &'static [(f64, f64)],
     evaluations: u64,
     bad: Option<NonFinite>,
-    /// The points of the cell being integrated (both rules), their weights, and the values
-    /// of g there: one batch per cell, so that models with a vectorised kernel
-    /// ([`brdf::Brdf::eval_cos_many`]) evaluate it four lanes at a time.
+    /// The points of the cell being integrated (both rules), what their rows share, their
+    /// weights, and the values of g there: one batch per cell, so that models with a
+    /// vectorised kernel ([`brdf::Brdf::eval_cos_many`]) evaluate it four lanes at a time.
     points: Directions,
+    rows: RowPoints,
     weights: Vec<f64>,
     values: RgbBatch,
 }
@@ -385,38 +429,46 @@ impl<F: Fn(&Directions, &mut RgbBatch) + ?Sized> Integrator<'_, F> {
         if self.bad.is_some() {
             return out;
         }
-        // The points of both rules, in the order the sums take them.
-        self.points.clear();
+        // The points of both rules, in the order the sums take them: first what each row
+        // shares and each point's angle, then the directions four lanes at a time.
+        self.rows.clear();
         self.weights.clear();
         let mut ends = [0; 2];
         for (k, nodes) in [self.value_rule, self.check_rule].into_iter().enumerate() {
             for &(x, wx) in nodes {
                 let Some(row) = self.cells.row(r.panel, uc + uh * x) else { continue };
                 for &(y, wy) in nodes {
-                    let (w, jac) = self.cells.point(&row, vc + vh * y);
-                    self.points.push(w);
+                    let (angle, jac) = self.cells.angle(&row, vc + vh * y);
+                    self.rows.push(&row, angle);
                     self.weights.push(wx * wy * uh * vh * jac);
                 }
             }
             ends[k] = self.weights.len();
         }
+        self.cells.directions(&self.rows, &mut self.points, &mut self.weights);
         (self.g)(&self.points, &mut self.values);
         self.evaluations += self.weights.len() as u64;
+        let n = self.weights.len();
         let [r_, g_, b_] = [&self.values.r, &self.values.g, &self.values.b];
-        for i in 0..self.weights.len() {
-            let g = [r_[i], g_[i], b_[i]];
-            if let Some(&v) = g.iter().find(|v| !v.is_finite()) {
-                self.bad = Some(NonFinite { direction: self.points.get(i), value: v });
-                return out;
-            }
-            let weight = self.weights[i];
-            let sum = if i < ends[0] { &mut out.value } else { &mut out.check };
-            for c in 0..3 {
-                sum[c] += weight * g[c];
-            }
-            if i < ends[0] {
-                out.magnitude += weight * g.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-            }
+        let finite = |i: usize| r_[i].is_finite() && g_[i].is_finite() && b_[i].is_finite();
+        if let Some(i) = (0..n).find(|&i| !finite(i)) {
+            let v = [r_[i], g_[i], b_[i]].into_iter().find(|v| !v.is_finite());
+            self.bad =
+                Some(NonFinite { direction: self.points.get(i), value: v.unwrap_or(f64::NAN) });
+            return out;
+        }
+        let w = &self.weights;
+        for i in 0..ends[0] {
+            let (r, g, b) = (r_[i], g_[i], b_[i]);
+            out.value[0] += w[i] * r;
+            out.value[1] += w[i] * g;
+            out.value[2] += w[i] * b;
+            out.magnitude += w[i] * r.abs().max(g.abs()).max(b.abs());
+        }
+        for i in ends[0]..n {
+            out.check[0] += w[i] * r_[i];
+            out.check[1] += w[i] * g_[i];
+            out.check[2] += w[i] * b_[i];
         }
         out
     }
@@ -456,6 +508,7 @@ where
         evaluations: 0,
         bad: None,
         points: Directions::with_capacity(n),
+        rows: RowPoints::default(),
         weights: Vec::with_capacity(n),
         values: RgbBatch::default(),
     };

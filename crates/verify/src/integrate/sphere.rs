@@ -93,12 +93,6 @@ impl LobeFrame {
         cos_a * self.axis + sin_a * (cp * self.s + sp * self.t)
     }
 
-    /// `w(α, φ)` from `cos α`, `sin α`, `cos φ` and `sin φ`.
-    #[inline]
-    pub(crate) fn direction_cs(&self, cos_a: f64, sin_a: f64, cos_phi: f64, sin_phi: f64) -> DVec3 {
-        cos_a * self.axis + sin_a * (cos_phi * self.s + sin_phi * self.t)
-    }
-
     /// The inner panels at this α: `[lo, mid, hi]` of the arc of the region, or `None` when
     /// the region is empty there.
     #[inline]
