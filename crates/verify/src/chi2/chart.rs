@@ -23,6 +23,7 @@
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
 use brdf::simd::atan::atan2;
+use brdf::simd::exp_log::exp_m1;
 use brdf::simd::{Real, f64x4};
 use brdf::{IncidentGrid, LobeHint};
 use glam::DVec3;
@@ -96,6 +97,40 @@ pub struct Chart {
     phi0: f64,
     /// Equal rings in cos α and one list of equal sectors: cells are found by arithmetic.
     uniform: bool,
+    /// The lobe chart's ring function ([`lobe_rings`]): the ring of a direction is guessed
+    /// from it and then checked against the edges, instead of searched for.
+    guide: Option<RingGuide>,
+    /// One list of sectors at equal steps from `phi0`: the sector is guessed by arithmetic and
+    /// checked against its edges.
+    equal_sectors: bool,
+}
+
+/// h(t) = ½ G(t) + ¼ (1 − t) of a lobe chart's rings (see the module documentation), whose
+/// k-th edge solves h = k/rows: `rows · h(t)` is the ring of t but for the rounding of the
+/// edges' bisection and the edge moved onto the width, which the check against the edges
+/// corrects.
+#[derive(Clone, Copy, Debug)]
+struct RingGuide {
+    kappa: f64,
+    /// 1 / (1 − e^{−2κ}).
+    inv_norm: f64,
+}
+
+impl RingGuide {
+    fn new(width: f64) -> RingGuide {
+        let kappa = 1.0 / (width * width);
+        RingGuide { kappa, inv_norm: 1.0 / -(-2.0 * kappa).exp_m1() }
+    }
+
+    /// `rows · h(t)` (eˣ − 1 by the lane kernel; its argument kept above −700, where
+    /// e^{κ(t−1)} is 0 to double precision).
+    #[inline(always)]
+    fn position<R: Real>(&self, t: R, rows: f64) -> R {
+        let x = R::splat(self.kappa) * (t - R::splat(1.0));
+        let x = R::select(x.lt(R::splat(-700.0)), R::splat(-700.0), x);
+        let g = -exp_m1(x) * R::splat(self.inv_norm);
+        (R::splat(0.5) * g + R::splat(0.25) * (R::splat(1.0) - t)) * R::splat(rows)
+    }
 }
 
 impl Chart {
@@ -112,7 +147,10 @@ impl Chart {
     pub fn lobe(hint: LobeHint, rows: usize, cols: usize) -> Chart {
         let width = hint.width.clamp(1e-6, PI);
         let rings = lobe_rings(width, rows);
-        Chart::build(ChartKind::Lobe, LobeFrame::new(hint.axis), rings, -PI, cols, false)
+        let mut c =
+            Chart::build(ChartKind::Lobe, LobeFrame::new(hint.axis), rings, -PI, cols, false);
+        c.guide = Some(RingGuide::new(width));
+        c
     }
 
     /// Cells aligned with a grid of θ and φ lines in the local frame: the bands between its θ
@@ -175,6 +213,8 @@ impl Chart {
             sectors: vec![sectors],
             phi0: 0.0,
             uniform: false,
+            guide: None,
+            equal_sectors: false,
         }
     }
 
@@ -239,7 +279,16 @@ impl Chart {
                 equal_mass_edges(&marginal, &bins, cols)
             })
             .collect();
-        Chart { kind: ChartKind::EqualCount, frame, rings, sectors, phi0: -PI, uniform: false }
+        Chart {
+            kind: ChartKind::EqualCount,
+            frame,
+            rings,
+            sectors,
+            phi0: -PI,
+            uniform: false,
+            guide: None,
+            equal_sectors: false,
+        }
     }
 
     fn build(
@@ -253,7 +302,16 @@ impl Chart {
         let sectors = (0..=cols)
             .map(|k| if k == cols { phi0 + TAU } else { phi0 + TAU * k as f64 / cols as f64 })
             .collect();
-        Chart { kind, frame, rings, sectors: vec![sectors], phi0, uniform }
+        Chart {
+            kind,
+            frame,
+            rings,
+            sectors: vec![sectors],
+            phi0,
+            uniform,
+            guide: None,
+            equal_sectors: true,
+        }
     }
 
     /// Which chart this is.
@@ -315,23 +373,52 @@ impl Chart {
             return uniform_flat(r, k, rows, cols);
         }
         let (t, phi) = frame_coordinates(self.frame.basis(), w.x, w.y, w.z);
-        self.cell_at(t, phi)
+        let guess = self.guide.map(|g| g.position(t, rows as f64));
+        self.cell_at(t, phi, guess)
     }
 
-    /// The cell holding the frame coordinates (cos α, φ) (ring and sector by binary search).
+    /// The cell holding the frame coordinates (cos α, φ): ring and sector by binary search, or
+    /// from a guess of the ring's position (`rows · h(t)`, see [`RingGuide`]) and of the
+    /// sector's (equal sectors), each checked against its edges — the same cell either way.
     #[inline]
-    fn cell_at(&self, t: f64, phi: f64) -> usize {
+    fn cell_at(&self, t: f64, phi: f64, ring_guess: Option<f64>) -> usize {
         let (rows, cols) = (self.rows(), self.cols());
-        let r = self.rings[1..rows].partition_point(|&e| e >= t);
+        // Ring r holds (rings[r + 1], rings[r]]: r is the number of inner edges ≥ t.
+        let r = match ring_guess {
+            Some(x) if x.is_finite() => {
+                let mut r = (x.max(0.0) as usize).min(rows - 1);
+                while r > 0 && self.rings[r] < t {
+                    r -= 1;
+                }
+                while r + 1 < rows && self.rings[r + 1] >= t {
+                    r += 1;
+                }
+                r
+            }
+            _ => self.rings[1..rows].partition_point(|&e| e >= t),
+        };
         let edges = self.sector_edges(r);
         let phi = self.in_range(phi);
-        let k = edges[1..cols].partition_point(|&e| e <= phi);
+        // Sector k holds [edges[k], edges[k + 1]): k is the number of inner edges ≤ φ.
+        let k = if self.equal_sectors {
+            let x = (phi - self.phi0) * (cols as f64 / TAU);
+            let mut k = (x.max(0.0) as usize).min(cols - 1);
+            while k > 0 && edges[k] > phi {
+                k -= 1;
+            }
+            while k + 1 < cols && edges[k + 1] <= phi {
+                k += 1;
+            }
+            k
+        } else {
+            edges[1..cols].partition_point(|&e| e <= phi)
+        };
         r * cols + k
     }
 
     /// The cells of four finite unit directions given as lanes of their components: bit for
-    /// bit [`Chart::cell_of`] of each, the coordinates four lanes at a time (and the
-    /// equal-area chart's cells), the other charts' searches one lane at a time.
+    /// bit [`Chart::cell_of`] of each, the coordinates (and the guesses of the lobe chart's
+    /// rings) four lanes at a time, the checks against the edges one lane at a time.
     #[inline]
     pub fn cells_of_lanes(&self, x: f64x4, y: f64x4, z: f64x4) -> [usize; 4] {
         let (rows, cols) = (self.rows(), self.cols());
@@ -341,8 +428,9 @@ impl Chart {
             return std::array::from_fn(|l| uniform_flat(r[l], k[l], rows, cols));
         }
         let (t, phi) = frame_coordinates(self.frame.basis(), x, y, z);
+        let guess = self.guide.map(|g| g.position(t, rows as f64).to_array());
         let (t, phi) = (t.to_array(), phi.to_array());
-        std::array::from_fn(|l| self.cell_at(t[l], phi[l]))
+        std::array::from_fn(|l| self.cell_at(t[l], phi[l], guess.map(|g| g[l])))
     }
 
     /// φ moved into `[phi0, phi0 + 2π)`.
@@ -533,7 +621,7 @@ mod tests {
     #[test]
     fn equal_area_cells_match_the_arithmetic_and_the_search() {
         let c = Chart::equal_area(50, 100);
-        let slow = Chart { uniform: false, ..c.clone() };
+        let slow = Chart { uniform: false, equal_sectors: false, ..c.clone() };
         for i in 0..2000 {
             let w = crate::directions::fibonacci(i, 2000, false);
             assert_eq!(c.cell_of(w), slow.cell_of(w), "{w}");
@@ -542,6 +630,34 @@ mod tests {
         assert_eq!(c.cell_of(DVec3::new(1.0, 0.0, 1e-12)) / 100, 24);
         assert_eq!(c.cell_of(DVec3::new(1.0, 0.0, -1e-12)) / 100, 25);
         assert_eq!(c.cell_of(-DVec3::Z) / 100, 49);
+    }
+
+    /// The lobe chart's cells found from the guesses of ring and sector are those of the
+    /// binary searches, for sharp and broad lobes, on the edges themselves (the width's edge
+    /// among them) and on either side of them, and at the poles.
+    #[test]
+    fn guessed_cells_are_those_of_the_search() {
+        for (exponent, rows, cols) in [(1e6, 52, 50), (1000.0, 52, 50), (20.0, 20, 30), (0.5, 8, 6)]
+        {
+            let axis = spherical_direction(0.7, 0.3);
+            let c = Chart::lobe(LobeHint::cosine_power(axis, exponent), rows, cols);
+            let slow = Chart { guide: None, equal_sectors: false, ..c.clone() };
+            let mut ts: Vec<f64> = c.rings.clone();
+            ts.extend(c.rings.iter().flat_map(|&t| [t.next_up(), t.next_down()]));
+            ts.extend((0..400).map(|i| 1.0 - 2.0 * (i as f64 / 399.0).powi(3)));
+            let mut phis: Vec<f64> = c.sectors[0].clone();
+            phis.extend(c.sectors[0].iter().flat_map(|&p| [p.next_up(), p.next_down()]));
+            for &t in ts.iter().filter(|t| (-1.0..=1.0).contains(*t)) {
+                for &p in &phis {
+                    let guess = c.guide.map(|g| g.position(t, rows as f64));
+                    assert_eq!(
+                        c.cell_at(t, p, guess),
+                        slow.cell_at(t, p, None),
+                        "n = {exponent}, t = {t}, φ = {p}"
+                    );
+                }
+            }
+        }
     }
 
     /// Four lanes give the cells of each direction alone, on the arithmetic and the search
