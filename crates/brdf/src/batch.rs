@@ -398,7 +398,8 @@ pub(crate) fn eval_by_lanes(
 /// `sample` are lane kernels (inherent `eval_lanes(wi, wo) -> [R; 3]`, `pdf_lanes(wi, wo) ->
 /// R` and `sample_lanes(wo, u0, u1) -> (wi, pdf, weight, valid)`, generic over
 /// [`Real`](crate::simd::Real)): the scalar call is the kernel's f64 lane, and the batches
-/// run it four lanes at a time through [`eval_by_lanes`], [`pdf_by_lanes`] and
+/// run it four lanes at a time through [`eval_by_lanes`] (`eval_many`, and `eval_cos_many`
+/// with the cosine), [`pdf_by_lanes`] and
 /// [`sample_by_lanes`], bit for bit the scalar calls. Invoked inside `impl Brdf for …`.
 macro_rules! brdf_by_lane_kernels {
     () => {
@@ -424,6 +425,21 @@ macro_rules! brdf_by_lane_kernels {
         ) {
             let wo = $crate::simd::V3::splat(wo);
             $crate::batch::eval_by_lanes(wi, out, |wi| self.eval_lanes(wi, wo));
+        }
+
+        /// Four lanes at a time: the value kernel times max(cos θi, 0), as the default
+        /// [`Brdf::eval_cos`](crate::Brdf::eval_cos) multiplies them.
+        fn eval_cos_many(
+            &self,
+            wo: glam::DVec3,
+            wi: &$crate::batch::Directions,
+            out: &mut $crate::batch::RgbBatch,
+        ) {
+            let wo = $crate::simd::V3::splat(wo);
+            $crate::batch::eval_by_lanes(wi, out, |wi| {
+                let cos = $crate::simd::Real::max0(wi.z);
+                self.eval_lanes(wi, wo).map(|f| f * cos)
+            });
         }
 
         /// Four lanes at a time.
