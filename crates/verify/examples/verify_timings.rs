@@ -1,6 +1,8 @@
 //! Wall-clock time of each of the seven general checks on the built-in models and on models
 //! written as a user would (no lobe hint: `tests/user_models/`), each next to its built-in
-//! counterpart, in the same run.
+//! counterpart, in the same run — and next to the built-in model with its hints hidden
+//! (`HintsHidden`: its own vectorised code, no `lobe` and no grids), which separates what
+//! finding the lobe costs from what the user's scalar code costs.
 //!
 //! `cargo run --release -p verify --example verify_timings`
 
@@ -9,9 +11,11 @@ mod user_models;
 
 use std::time::Instant;
 
+use brdf::batch::{DirectionDraws, Directions, RgbBatch, SampleBatch, Uniforms};
 use brdf::microfacet::{Alpha, Distribution, Masking};
 use brdf::models::{Fresnel, Microfacet, MicrofacetSampling};
-use brdf::{Brdf, Lambertian, Phong, PhongNormalization, Rgb};
+use brdf::{Brdf, BrdfSample, Lambertian, Phong, PhongNormalization, Rgb};
+use glam::{DVec2, DVec3};
 use verify::{CheckConfig, CheckName, run_check};
 
 /// CPU seconds of this process so far (user + system, from `/proc/self/stat`; 0 elsewhere):
@@ -39,17 +43,63 @@ fn ggx(alpha: Alpha) -> Microfacet {
     .unwrap()
 }
 
+/// A model with its hints hidden: every method forwarded but `lobe`, `incident_grid` and
+/// `pdf_grid`, which say nothing, as a user's model would.
+struct HintsHidden(Box<dyn Brdf>);
+
+impl Brdf for HintsHidden {
+    fn name(&self) -> String {
+        format!("{} (hints hidden)", self.0.name())
+    }
+    fn eval(&self, wi: DVec3, wo: DVec3) -> Rgb {
+        self.0.eval(wi, wo)
+    }
+    fn sample(&self, wo: DVec3, u: DVec2) -> Option<BrdfSample> {
+        self.0.sample(wo, u)
+    }
+    fn pdf(&self, wi: DVec3, wo: DVec3) -> f64 {
+        self.0.pdf(wi, wo)
+    }
+    fn is_isotropic(&self) -> bool {
+        self.0.is_isotropic()
+    }
+    fn eval_cos(&self, wi: DVec3, wo: DVec3) -> Rgb {
+        self.0.eval_cos(wi, wo)
+    }
+    fn eval_many(&self, wo: DVec3, wi: &Directions, out: &mut RgbBatch) {
+        self.0.eval_many(wo, wi, out)
+    }
+    fn eval_cos_many(&self, wo: DVec3, wi: &Directions, out: &mut RgbBatch) {
+        self.0.eval_cos_many(wo, wi, out)
+    }
+    fn pdf_many(&self, wo: DVec3, wi: &Directions, out: &mut Vec<f64>) {
+        self.0.pdf_many(wo, wi, out)
+    }
+    fn sample_many(&self, wo: DVec3, u: &Uniforms, out: &mut SampleBatch) {
+        self.0.sample_many(wo, u, out)
+    }
+    fn sample_directions_many(&self, wo: DVec3, u: &Uniforms, out: &mut DirectionDraws) {
+        self.0.sample_directions_many(wo, u, out)
+    }
+}
+
 fn main() {
     let models: Vec<Box<dyn Brdf>> = vec![
         Box::new(Lambertian::new(Rgb::ONE).unwrap()),
         Box::new(Phong::new(100.0, Rgb::ONE, PhongNormalization::Energy).unwrap()),
         Box::new(Phong::new(1000.0, Rgb::ONE, PhongNormalization::Energy).unwrap()),
+        Box::new(HintsHidden(Box::new(
+            Phong::new(1000.0, Rgb::ONE, PhongNormalization::Energy).unwrap(),
+        ))),
         Box::new(user_models::UserPhong { exponent: 1000.0 }),
         Box::new(ggx(Alpha::Isotropic(0.3))),
+        Box::new(HintsHidden(Box::new(ggx(Alpha::Isotropic(0.3))))),
         Box::new(user_models::UserGgx::isotropic(0.3)),
         Box::new(ggx(Alpha::Isotropic(0.05))),
+        Box::new(HintsHidden(Box::new(ggx(Alpha::Isotropic(0.05))))),
         Box::new(user_models::UserGgx::isotropic(0.05)),
         Box::new(ggx(Alpha::Anisotropic(0.1, 0.4))),
+        Box::new(HintsHidden(Box::new(ggx(Alpha::Anisotropic(0.1, 0.4))))),
         Box::new(user_models::UserGgx { alpha_x: 0.1, alpha_y: 0.4, isotropic: false }),
     ];
     let config = CheckConfig::default();
