@@ -38,6 +38,7 @@ use glam::{DVec2, DVec3};
 use libm::erfc;
 
 use crate::geometry::azimuth;
+use crate::simd::{Real, V3, exp_log::exp};
 
 mod cody_erfc;
 mod quantile;
@@ -79,33 +80,44 @@ impl Beckmann {
         (self.ax, self.ay)
     }
 
-    /// D(h) for a unit `h`; 0 for `h_z ≤ 0`.
+    /// D(h) for a unit `h`; 0 for `h_z ≤ 0` (by [`Beckmann::d_lanes`]).
     #[inline]
     pub fn d(&self, h: DVec3) -> f64 {
-        if h.z <= 0.0 {
-            return 0.0;
-        }
-        let (x, y) = (h.x / self.ax, h.y / self.ay);
-        let z2 = h.z * h.z;
-        let e = (-(x * x + y * y) / z2).exp();
-        if e == 0.0 {
-            return 0.0;
-        }
-        FRAC_1_PI * e / (self.ax * self.ay * z2 * z2)
+        self.d_lanes(V3::of(h))
     }
 
-    /// Smith's Λ(w) for a unit `w`; +∞ for `w_z ≤ 0` (G1 = 0).
+    /// D(h) for a unit `h` as a [`Real`] kernel: 0 for `h_z ≤ 0` and where the exponential
+    /// underflows to 0 (also at `h_z² = 0`, which would otherwise be 0/0), NaN kept; a lane is
+    /// bit for bit [`Beckmann::d`].
+    #[inline(always)]
+    pub(crate) fn d_lanes<R: Real>(&self, h: V3<R>) -> R {
+        let zero = R::splat(0.0);
+        let (x, y) = (h.x / R::splat(self.ax), h.y / R::splat(self.ay));
+        let z2 = h.z * h.z;
+        // 0 − t rather than −t: the same value, but a NaN keeps its sign (a negated NaN meeting
+        // an unnegated one makes the result's bits depend on the operands' order, which the
+        // compiler may choose differently for `f64` and lanes).
+        let e = exp((zero - (x * x + y * y)) / z2);
+        let v = R::splat(FRAC_1_PI) * e / (R::splat(self.ax * self.ay) * z2 * z2);
+        R::select(R::or(h.z.le(zero), e.eq(zero)), zero, v)
+    }
+
+    /// Smith's Λ(w) for a unit `w`; +∞ for `w_z ≤ 0` (G1 = 0) (by [`Beckmann::lambda_lanes`]).
     #[inline]
     pub fn lambda(&self, w: DVec3) -> f64 {
-        if w.z <= 0.0 {
-            return f64::INFINITY;
-        }
-        let (x, y) = (self.ax * w.x, self.ay * w.y);
+        self.lambda_lanes(V3::of(w))
+    }
+
+    /// Smith's Λ(w) (Heitz 2014, eq. 83: a = w_z / √(αx² w_x² + αy² w_y²), [`lambda_of_a`]) as
+    /// a [`Real`] kernel: +∞ for `w_z ≤ 0`, 0 at the pole (a = ∞), NaN kept; a lane is bit for
+    /// bit [`Beckmann::lambda`].
+    #[inline(always)]
+    pub(crate) fn lambda_lanes<R: Real>(&self, w: V3<R>) -> R {
+        let zero = R::splat(0.0);
+        let (x, y) = (R::splat(self.ax) * w.x, R::splat(self.ay) * w.y);
         let r = (x * x + y * y).sqrt();
-        if r == 0.0 {
-            return 0.0;
-        }
-        lambda_of_a(w.z / r)
+        let l = R::select(r.eq(zero), zero, lambda_of_a(w.z / r));
+        R::select(w.z.le(zero), R::splat(f64::INFINITY), l)
     }
 
     /// A normal drawn with density D(h) cos θh.

@@ -19,6 +19,7 @@
 //! `lambda_matches_high_precision_values`.
 
 use super::quantile::estrin7;
+use crate::simd::{Real, exp_log::exp};
 
 /// 1/√π.
 const FRAC_1_SQRT_PI: f64 = 0.564_189_583_547_756_3;
@@ -29,7 +30,7 @@ const SMALL: f64 = 0.468_75;
 /// x A(x²)/B(x²) ≈ erf x for |x| ≤ 0.46875.
 #[inline]
 #[allow(clippy::excessive_precision)]
-fn erf_small(x: f64) -> f64 {
+fn erf_small<R: Real>(x: R) -> R {
     const A: [f64; 5] = [
         3.161_123_743_870_565_60,
         1.138_641_541_510_501_56e2,
@@ -43,19 +44,20 @@ fn erf_small(x: f64) -> f64 {
         1.282_616_526_077_372_28e3,
         2.844_236_833_439_170_62e3,
     ];
+    let (a, b) = (A.map(R::splat), B.map(R::splat));
     let y = x * x;
-    let (mut num, mut den) = (A[4] * y, y);
+    let (mut num, mut den) = (a[4] * y, y);
     for i in 0..3 {
-        num = (num + A[i]) * y;
-        den = (den + B[i]) * y;
+        num = (num + a[i]) * y;
+        den = (den + b[i]) * y;
     }
-    x * (num + A[3]) / (den + B[3])
+    x * (num + a[3]) / (den + b[3])
 }
 
 /// C(x)/D(x) = e^{x²} erfc x for 0.46875 < x ≤ 4.
 #[inline]
 #[allow(clippy::excessive_precision)]
-fn scaled_erfc_mid(x: f64) -> f64 {
+fn scaled_erfc_mid<R: Real>(x: R) -> R {
     const C: [f64; 9] = [
         5.641_884_969_886_700_89e-1,
         8.883_149_794_388_375_94,
@@ -87,17 +89,17 @@ fn scaled_erfc_mid(x: f64) -> f64 {
 
 /// c₀ + c₁ x + … + c₈ x⁸ by Estrin's scheme: the degree-7 part's ([`estrin7`]) plus c₈ x⁸.
 #[inline(always)]
-fn estrin8(c: &[f64; 9], x: f64) -> f64 {
+fn estrin8<R: Real>(c: &[f64; 9], x: R) -> R {
     let x2 = x * x;
     let x4 = x2 * x2;
     let [c0, c1, c2, c3, c4, c5, c6, c7, c8] = *c;
-    estrin7(&[c0, c1, c2, c3, c4, c5, c6, c7], x) + c8 * (x4 * x4)
+    estrin7(&[c0, c1, c2, c3, c4, c5, c6, c7], x) + R::splat(c8) * (x4 * x4)
 }
 
 /// z P(z)/Q(z), z = 1/x², for x > 4: e^{x²} erfc x = (1/√π − z P/Q)/x.
 #[inline]
 #[allow(clippy::excessive_precision)]
-fn tail_correction(z: f64) -> f64 {
+fn tail_correction<R: Real>(z: R) -> R {
     const P: [f64; 6] = [
         3.053_266_349_612_323_44e-1,
         3.603_448_999_498_044_39e-1,
@@ -113,12 +115,13 @@ fn tail_correction(z: f64) -> f64 {
         6.051_834_131_244_131_91e-2,
         2.335_204_976_268_691_85e-3,
     ];
-    let (mut num, mut den) = (P[5] * z, z);
+    let (p, q) = (P.map(R::splat), Q.map(R::splat));
+    let (mut num, mut den) = (p[5] * z, z);
     for i in 0..4 {
-        num = (num + P[i]) * z;
-        den = (den + Q[i]) * z;
+        num = (num + p[i]) * z;
+        den = (den + q[i]) * z;
     }
-    z * (num + P[4]) / (den + Q[4])
+    z * (num + p[4]) / (den + q[4])
 }
 
 /// erfc(x), given `e` = e^{−x²} (as the caller computed it).
@@ -138,25 +141,61 @@ pub(super) fn erfc_with_exp(x: f64, e: f64) -> f64 {
 
 /// Smith's Λ for Beckmann as a function of a = cot θ for α = 1 (Heitz 2014, eq. 83),
 /// Λ(a) = (e^{−a²}/(a√π) − erfc a)/2 = e^{−a²} (1/(a√π) − e^{a²} erfc a)/2, and for a > 4
-/// e^{−a²} z P(z)/Q(z) / (2a), z = 1/a²: one exponential; 0 beyond a = 26 (Λ < 1e-296).
-#[inline]
-pub(super) fn lambda_of_a(a: f64) -> f64 {
-    if a > 26.0 {
-        return 0.0;
+/// e^{−a²} z P(z)/Q(z) / (2a), z = 1/a²: one exponential ([`exp`]); 0 beyond a = 26
+/// (Λ < 1e-296); NaN for NaN.
+///
+/// A [`Real`] kernel: the three intervals are selections, and an interval's rational function
+/// is evaluated only when some lane lies in it (for `f64`, the branch of the scalar code), so
+/// a lane is bit for bit the scalar value.
+#[inline(always)]
+pub(in crate::microfacet) fn lambda_of_a<R: Real>(a: R) -> R {
+    let (zero, half) = (R::splat(0.0), R::splat(0.5));
+    let (small, four, cut) = (R::splat(SMALL), R::splat(4.0), R::splat(26.0));
+    // 0 − a², not −a · a: a NaN keeps its sign (see `Beckmann::d_lanes`).
+    let e = exp(zero - a * a);
+    let inv_sqrt_pi = R::splat(FRAC_1_SQRT_PI);
+    // Beyond 26: 0; a NaN stays (no interval below holds for it).
+    let mut v = R::select(a.gt(cut), zero, a);
+    let in_small = a.le(small);
+    if R::any(in_small) {
+        let l = half * (e * inv_sqrt_pi / a - (R::splat(1.0) - erf_small(a)));
+        v = R::select(in_small, l, v);
     }
-    let e = (-a * a).exp();
-    if a <= SMALL {
-        0.5 * (e * FRAC_1_SQRT_PI / a - (1.0 - erf_small(a)))
-    } else if a <= 4.0 {
-        0.5 * e * (FRAC_1_SQRT_PI / a - scaled_erfc_mid(a))
-    } else {
-        0.5 * e * tail_correction(1.0 / (a * a)) / a
+    let in_mid = R::and(a.gt(small), a.le(four));
+    if R::any(in_mid) {
+        let l = half * e * (inv_sqrt_pi / a - scaled_erfc_mid(a));
+        v = R::select(in_mid, l, v);
     }
+    let in_tail = R::and(a.gt(four), a.le(cut));
+    if R::any(in_tail) {
+        let l = half * e * tail_correction(R::splat(1.0) / (a * a)) / a;
+        v = R::select(in_tail, l, v);
+    }
+    v
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::simd::f64x4;
+
+    /// Λ in lanes is the scalar Λ bit for bit, lanes of one interval and of mixed ones, the
+    /// ends (0, the interval ends, 26, ∞) and NaN included.
+    #[test]
+    fn lambda_lanes_equal_the_scalar_bit_for_bit() {
+        let mut a: Vec<f64> = (0..4000).map(|i| i as f64 * 0.0075).collect();
+        a.extend((0..4000).map(|i| (i as f64 * 0.618_034).fract() * 0.5));
+        a.extend((0..4000).map(|i| 0.46875 + (i as f64 * 0.618_034).fract() * 3.6));
+        a.extend((0..4000).map(|i| 4.0 + (i as f64 * 0.618_034).fract() * 24.0));
+        a.extend([0.0, 1e-300, 0.46875, 4.0, 26.0, 26.000001, f64::INFINITY, f64::NAN]);
+        a.extend([f64::NAN, 3.0, 27.0, 0.1]);
+        for c in a.chunks_exact(4) {
+            let v = lambda_of_a(f64x4::new([c[0], c[1], c[2], c[3]])).to_array();
+            for l in 0..4 {
+                assert_eq!(v[l].to_bits(), lambda_of_a(c[l]).to_bits(), "Λ({})", c[l]);
+            }
+        }
+    }
 
     /// erfc against libm's (correct to about an ulp) over [−8, 8]: within (4 + 2x²) ulp, the
     /// x² coming from the caller's rounded e^{−x²}.
@@ -194,5 +233,7 @@ mod tests {
             assert!(ulps <= 12.0 * (1.0 + a * a), "Λ({a}) = {}, expected {l}", lambda_of_a(a));
         }
         assert_eq!(lambda_of_a(27.0), 0.0);
+        assert_eq!(lambda_of_a(f64::INFINITY), 0.0);
+        assert!(lambda_of_a(f64::NAN).is_nan());
     }
 }

@@ -10,6 +10,8 @@
 //! of that reference, `quantile_inverts_the_normal_cdf_on_a_dense_grid` the round trip through
 //! libm's `erfc` on a dense grid.
 
+use crate::simd::Real;
+
 /// Φ⁻¹(p) for p in (0, 1) (−∞ at 0, +∞ at 1, NaN outside).
 #[inline]
 // The coefficients as Wichura printed them (20 digits), rounded by the compiler.
@@ -98,11 +100,12 @@ pub(super) fn normal_quantile(p: f64) -> f64 {
 /// c₀ + c₁ x + … + c₇ x⁷ by Estrin's scheme (pairs, then x², then x⁴: a chain of three
 /// multiply–adds where Horner's rule has seven; the coefficients are positive or the terms
 /// small, so the order of the sum does not matter to the accuracy stated above, which was
-/// measured with this scheme).
+/// measured with this scheme). A [`Real`] kernel: Beckmann's Λ runs it in lanes. A [`Real`] kernel: Beckmann's Λ runs it in lanes.
 #[inline(always)]
-pub(super) fn estrin7(c: &[f64; 8], x: f64) -> f64 {
+pub(super) fn estrin7<R: Real>(c: &[f64; 8], x: R) -> R {
     let x2 = x * x;
     let x4 = x2 * x2;
+    let c = c.map(R::splat);
     let a0 = c[0] + c[1] * x;
     let a1 = c[2] + c[3] * x;
     let a2 = c[4] + c[5] * x;
