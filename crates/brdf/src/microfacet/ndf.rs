@@ -7,6 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use super::{Beckmann, Ggx};
 use crate::BrdfError;
+use crate::simd::Real;
 
 /// The family of the distribution of normals, as written in a spec.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -65,9 +66,16 @@ impl Masking {
     /// G2 from Λ(wi) and Λ(wo) (both directions on the front side of the microfacet).
     #[inline]
     pub fn g2(self, lambda_i: f64, lambda_o: f64) -> f64 {
+        self.g2_lanes(lambda_i, lambda_o)
+    }
+
+    /// [`Masking::g2`] as a [`Real`] kernel (a lane is bit for bit the scalar value).
+    #[inline(always)]
+    pub(crate) fn g2_lanes<R: Real>(self, lambda_i: R, lambda_o: R) -> R {
+        let one = R::splat(1.0);
         match self {
-            Masking::HeightCorrelated => 1.0 / (1.0 + lambda_i + lambda_o),
-            Masking::Separable => 1.0 / ((1.0 + lambda_i) * (1.0 + lambda_o)),
+            Masking::HeightCorrelated => one / (one + lambda_i + lambda_o),
+            Masking::Separable => one / ((one + lambda_i) * (one + lambda_o)),
         }
     }
 

@@ -4,7 +4,7 @@
 use glam::{DVec2, DVec3};
 use serde::{Deserialize, Serialize};
 
-use crate::batch::{DirectionDraws, Directions, RgbBatch, SampleBatch, Uniforms, eval_each};
+use crate::batch::{DirectionDraws, Directions, RgbBatch, SampleBatch, Uniforms};
 use crate::geometry::reflect_about_normal;
 use crate::microfacet::ggx_kernel::{GgxDraw, GgxKernel};
 use crate::microfacet::{
@@ -12,7 +12,7 @@ use crate::microfacet::{
     VisibleSlopes,
 };
 use crate::models::Fresnel;
-use crate::simd::{LANES, Real, V3, load, mask_lanes, store};
+use crate::simd::{LANES, Real, V3, f64x4, load, mask_lanes, store};
 use crate::{Brdf, BrdfError, BrdfSample, LobeHint, Rgb};
 
 /// How [`Microfacet`] draws its incident directions, as written in a spec.
@@ -184,45 +184,93 @@ impl Microfacet {
         (s.wi, s.pdf, weight, s.valid)
     }
 
-    /// [`Brdf::eval`] by the distribution's own D and Λ (Beckmann).
+    /// f_r by Beckmann's kernels, every lane, given Λ(wo): 0 where wi or wo is below the
+    /// horizon (a NaN cosine is not: its NaN is kept) or D(h) G2 is 0, else
+    /// F(wo·h) D(h) G2 / (4 cos θi cos θo) at h = normalize(wi + wo) (glam's `normalize`: m
+    /// times 1/‖m‖). Λ(wi), Beckmann's costliest term, is skipped where every lane is 0
+    /// already (for `f64`, the scalar call's early return).
+    #[inline(always)]
+    fn beckmann_eval<R: Real>(&self, b: &Beckmann, wi: V3<R>, wo: V3<R>, lambda_o: R) -> [R; 3] {
+        let zero = R::splat(0.0);
+        let below = R::or(wi.z.le(zero), wo.z.le(zero));
+        let h = normalized(wi + wo);
+        let d = b.d_lanes(h);
+        let none = R::or(below, d.eq(zero));
+        if R::all(none) {
+            return [zero; 3];
+        }
+        let g2 = self.masking.g2_lanes(b.lambda_lanes(wi), lambda_o);
+        let shape = d * g2 / (R::splat(4.0) * wi.z * wo.z);
+        let skip = R::or(none, shape.eq(zero));
+        let f = match self.fresnel {
+            Fresnel::One => [shape; 3],
+            f => f.eval_lanes(wo.dot(h)).map(|f| f * shape),
+        };
+        f.map(|f| R::select(skip, zero, f))
+    }
+
+    /// [`Brdf::eval`] by Beckmann's kernels, one lane.
     #[inline(never)]
-    fn eval_general(&self, wi: DVec3, wo: DVec3) -> Rgb {
+    fn eval_general(&self, b: &Beckmann, wi: DVec3, wo: DVec3) -> Rgb {
         if wi.z <= 0.0 || wo.z <= 0.0 {
             return Rgb::ZERO;
         }
-        let h = (wi + wo).normalize();
-        let shape = self.shape(wi, wo, h);
-        if shape == 0.0 {
-            return Rgb::ZERO;
-        }
-        self.fresnel.eval(wo.dot(h)) * shape
+        let (wi, wo) = (V3::of(wi), V3::of(wo));
+        Rgb(self.beckmann_eval(b, wi, wo, b.lambda_lanes(wo)))
     }
 
-    /// [`Brdf::eval_cos_many`] by [`Microfacet::eval_general`]'s arithmetic (Beckmann), Λ(wo)
-    /// computed once for the batch instead of once per direction (Λ is Beckmann's costliest
-    /// term: an erfc and an exponential): element `i` is bit for bit `eval_cos(wi[i], wo)`.
-    fn eval_cos_general_many(&self, wo: DVec3, wi: &Directions, out: &mut RgbBatch) {
+    /// [`Brdf::eval_many`] (`COS = false`) or [`Brdf::eval_cos_many`] (`COS = true`) of a
+    /// Beckmann model, four lanes at a time by [`Microfacet::beckmann_eval`], Λ(wo) computed
+    /// once for the batch: element `i` is bit for bit `eval(wi[i], wo)` (times
+    /// `max(cos θi, 0)`).
+    fn beckmann_eval_many<const COS: bool>(
+        &self,
+        b: &Beckmann,
+        wo: DVec3,
+        wi: &Directions,
+        out: &mut RgbBatch,
+    ) {
         out.resize(wi.len());
-        let lambda_o = (wo.z > 0.0).then(|| self.ndf.lambda(wo));
-        for i in 0..wi.len() {
-            let w = wi.get(i);
-            let f = match lambda_o {
-                // As `eval`: a NaN cos θi is not below the horizon (the NaN is kept).
-                Some(_) if w.z <= 0.0 => Rgb::ZERO,
-                Some(lambda_o) => {
-                    let h = (w + wo).normalize();
-                    let d = self.ndf.d(h);
-                    let shape = if d == 0.0 {
-                        0.0
-                    } else {
-                        let g2 = self.masking.g2(self.ndf.lambda(w), lambda_o);
-                        d * g2 / (4.0 * w.z * wo.z)
-                    };
-                    if shape == 0.0 { Rgb::ZERO } else { self.fresnel.eval(wo.dot(h)) * shape }
-                }
-                None => Rgb::ZERO,
-            };
-            out.set(i, f * w.z.max0());
+        let lambda_o = f64x4::splat(b.lambda(wo));
+        let wo = V3::splat(wo);
+        for i in (0..wi.len()).step_by(LANES) {
+            let w = V3::load(wi, i, 0.0);
+            let mut f = self.beckmann_eval(b, w, wo, lambda_o);
+            if COS {
+                let cos = w.z.max0();
+                f = f.map(|f| f * cos);
+            }
+            let [r, g, bl] = f;
+            store(&mut out.r, i, r);
+            store(&mut out.g, i, g);
+            store(&mut out.b, i, bl);
+        }
+    }
+
+    /// The density of wi by Beckmann's kernels, every lane, given the visible-normal
+    /// density's denominator `vndf_den` = 4 (1 + Λ(wo)) cos θo (unused for NDF sampling): 0
+    /// where wi or wo is below the horizon (a NaN cosine keeps its NaN), else
+    /// D(h) cos θh / (4 wo·h) or D(h) / vndf_den at h = normalize(wi + wo).
+    #[inline(always)]
+    fn beckmann_pdf<R: Real>(&self, b: &Beckmann, wi: V3<R>, wo: V3<R>, vndf_den: R) -> R {
+        let zero = R::splat(0.0);
+        let below = R::or(wi.z.le(zero), wo.z.le(zero));
+        let h = normalized(wi + wo);
+        let d = b.d_lanes(h);
+        let p = match self.sampling {
+            MicrofacetSampling::Ndf => d * h.z / (R::splat(4.0) * wo.dot(h)),
+            _ => d / vndf_den,
+        };
+        R::select(below, zero, p)
+    }
+
+    /// 4 (1 + Λ(wo)) cos θo, the visible-normal density's denominator (0, unused, for NDF
+    /// sampling).
+    #[inline]
+    fn vndf_den(&self, b: &Beckmann, wo: DVec3) -> f64 {
+        match self.sampling {
+            MicrofacetSampling::Ndf => 0.0,
+            _ => 4.0 * (1.0 + b.lambda(wo)) * wo.z,
         }
     }
 
@@ -313,52 +361,21 @@ impl Microfacet {
         }
     }
 
-    /// [`Brdf::pdf`] by the distribution's own D and Λ (Beckmann).
+    /// [`Brdf::pdf`] by Beckmann's kernels, one lane.
     #[inline(never)]
-    fn pdf_general(&self, wi: DVec3, wo: DVec3) -> f64 {
+    fn pdf_general(&self, b: &Beckmann, wi: DVec3, wo: DVec3) -> f64 {
         if wi.z <= 0.0 || wo.z <= 0.0 {
             return 0.0;
         }
-        let vndf_den = match self.sampling {
-            MicrofacetSampling::Ndf => 0.0, // unused
-            _ => 4.0 * (1.0 + self.ndf.lambda(wo)) * wo.z,
-        };
-        self.pdf_above(wi, wo, vndf_den)
+        self.beckmann_pdf(b, V3::of(wi), V3::of(wo), self.vndf_den(b, wo))
     }
+}
 
-    /// [`Microfacet::pdf_general`] at the `wo` of `at` (`None`: `wo` below the horizon),
-    /// Λ(wo) computed once: the same bits.
-    #[inline]
-    fn pdf_general_at(&self, wi: DVec3, at: Option<&GeneralAt>) -> f64 {
-        match at {
-            Some(_) if wi.z <= 0.0 => 0.0,
-            Some(at) => self.pdf_above(wi, at.wo, at.vndf_den),
-            None => 0.0,
-        }
-    }
-
-    /// The density of `wi` above the horizon given the visible-normal density's denominator
-    /// `4 (1 + Λ(wo)) cos θo`; out of line, so that the scalar call and the batch run the same
-    /// code (and give the same bits, down to a NaN's).
-    #[inline(never)]
-    fn pdf_above(&self, wi: DVec3, wo: DVec3, vndf_den: f64) -> f64 {
-        let h = (wi + wo).normalize();
-        match self.sampling {
-            MicrofacetSampling::Ndf => self.ndf.d(h) * h.z / (4.0 * wo.dot(h)),
-            _ => self.ndf.d(h) / vndf_den,
-        }
-    }
-
-    /// `D G2 / (4 cos θi cos θo)` at the half vector `h`, with the Λs.
-    #[inline]
-    fn shape(&self, wi: DVec3, wo: DVec3, h: DVec3) -> f64 {
-        let d = self.ndf.d(h);
-        if d == 0.0 {
-            return 0.0;
-        }
-        let g2 = self.masking.g2(self.ndf.lambda(wi), self.ndf.lambda(wo));
-        d * g2 / (4.0 * wi.z * wo.z)
-    }
+/// m/‖m‖ as glam's `normalize` computes it: m times 1/√(m·m).
+#[inline(always)]
+fn normalized<R: Real>(m: V3<R>) -> V3<R> {
+    let inv = R::splat(1.0) / m.dot(m).sqrt();
+    V3::new(m.x * inv, m.y * inv, m.z * inv)
 }
 
 /// A Beckmann model's constants at one `wo` above the horizon (see
@@ -405,9 +422,9 @@ impl Brdf for Microfacet {
 
     #[inline(always)]
     fn eval(&self, wi: DVec3, wo: DVec3) -> Rgb {
-        match self.ggx() {
-            Some((k, _)) => self.ggx_eval_one(k, wi, wo),
-            None => self.eval_general(wi, wo),
+        match &self.ndf {
+            Ndf::Ggx(g) => self.ggx_eval_one(g.kernel(), wi, wo),
+            Ndf::Beckmann(b) => self.eval_general(b, wi, wo),
         }
     }
 
@@ -424,15 +441,18 @@ impl Brdf for Microfacet {
 
     #[inline]
     fn pdf(&self, wi: DVec3, wo: DVec3) -> f64 {
-        match self.ggx() {
-            Some((k, draw)) => k.pdf(draw, V3::of_split(wi), V3::of_split(wo)),
-            None => self.pdf_general(wi, wo),
+        match &self.ndf {
+            Ndf::Ggx(g) => g.kernel().pdf(self.ggx_draw(), V3::of_split(wi), V3::of_split(wo)),
+            Ndf::Beckmann(b) => self.pdf_general(b, wi, wo),
         }
     }
 
-    /// GGX four lanes at a time (the kernels of the scalar call); Beckmann one call at a time.
+    /// Four lanes at a time (the kernels of the scalar call), Beckmann's Λ(wo) once.
     fn eval_many(&self, wo: DVec3, wi: &Directions, out: &mut RgbBatch) {
-        let Some((k, _)) = self.ggx() else { return eval_each(self, wo, wi, out) };
+        let k = match &self.ndf {
+            Ndf::Ggx(g) => g.kernel(),
+            Ndf::Beckmann(b) => return self.beckmann_eval_many::<false>(b, wo, wi, out),
+        };
         out.resize(wi.len());
         let wo = V3::splat(wo);
         for i in (0..wi.len()).step_by(LANES) {
@@ -443,9 +463,12 @@ impl Brdf for Microfacet {
         }
     }
 
-    /// GGX four lanes at a time; Beckmann one direction at a time, its Λ(wo) once.
+    /// Four lanes at a time, Beckmann's Λ(wo) once.
     fn eval_cos_many(&self, wo: DVec3, wi: &Directions, out: &mut RgbBatch) {
-        let Some((k, _)) = self.ggx() else { return self.eval_cos_general_many(wo, wi, out) };
+        let k = match &self.ndf {
+            Ndf::Ggx(g) => g.kernel(),
+            Ndf::Beckmann(b) => return self.beckmann_eval_many::<true>(b, wo, wi, out),
+        };
         out.resize(wi.len());
         let wo = V3::splat(wo);
         for i in (0..wi.len()).step_by(LANES) {
@@ -458,18 +481,23 @@ impl Brdf for Microfacet {
         }
     }
 
-    /// GGX four lanes at a time; Beckmann one direction at a time, its Λ(wo) once.
+    /// Four lanes at a time, Beckmann's Λ(wo) once.
     fn pdf_many(&self, wo: DVec3, wi: &Directions, out: &mut Vec<f64>) {
-        let Some((k, draw)) = self.ggx() else {
-            let at = self.general_at(wo);
-            out.clear();
-            out.extend(wi.iter().map(|w| self.pdf_general_at(w, at.as_ref())));
-            return;
-        };
         out.resize(wi.len(), 0.0);
-        let wo = V3::splat(wo);
-        for i in (0..wi.len()).step_by(LANES) {
-            store(out, i, k.pdf(draw, V3::load(wi, i, 0.0), wo));
+        let wo4 = V3::splat(wo);
+        match &self.ndf {
+            Ndf::Ggx(g) => {
+                let (k, draw) = (g.kernel(), self.ggx_draw());
+                for i in (0..wi.len()).step_by(LANES) {
+                    store(out, i, k.pdf(draw, V3::load(wi, i, 0.0), wo4));
+                }
+            }
+            Ndf::Beckmann(b) => {
+                let vndf_den = f64x4::splat(self.vndf_den(b, wo));
+                for i in (0..wi.len()).step_by(LANES) {
+                    store(out, i, self.beckmann_pdf(b, V3::load(wi, i, 0.0), wo4, vndf_den));
+                }
+            }
         }
     }
 
