@@ -18,7 +18,8 @@
 //!   2ᵏ(eʳ − 1) + (2ᵏ − 1), both terms exact, rounded once.
 //! - eˣ: the same reduction (k = round(x/ln 2), r = x − k ln 2 in two parts and the rounding
 //!   error c of r), eʳ = 1 + (r + r² Σ rⁿ⁻²/n!) to r¹³ (the first omitted term, r¹⁴/14!, is
-//!   below 2⁻⁵⁷ for |r| ≤ ln 2/2), times (1 + c) to first order, then scaled by 2ᵏ in two
+//!   below 2⁻⁵⁷ for |r| ≤ ln 2/2; the sum by Estrin's scheme), times (1 + c) to first order,
+//!   then scaled by 2ᵏ in two
 //!   exact-range steps 2^⌊k/2⌉ · 2^(k − ⌊k/2⌉) (k reaches −1075 where eˣ is subnormal and
 //!   1024 just below the overflow, outside [`Real::pow2i`]'s [−1022, 1023]): the first product
 //!   is exact, the second rounds once, to a subnormal or 0 below 2⁻¹⁰²² and to ∞ above.
@@ -143,11 +144,16 @@ pub fn exp<R: Real>(x: R) -> R {
     let r = hi - k * R::splat(LN2_LO);
     // The rounding error of r: e^(r + c) ≈ eʳ (1 + c).
     let c = (hi - r) - k * R::splat(LN2_LO);
-    let mut p = R::splat(EXP[11]);
-    for &e in EXP[..11].iter().rev() {
-        p = p * r + R::splat(e);
-    }
-    let em1 = r + (r * r) * p;
+    // Σ rⁿ⁻²/n! (n = 2…13) by Estrin's scheme: a dependency chain of about six operations
+    // where Horner's rule has 22 (the scalar D and Λ wait on it); the terms fall by a factor
+    // of 10 or more each, so the order of the sum does not matter to the accuracy above.
+    let e = EXP.map(R::splat);
+    let r2 = r * r;
+    let r4 = r2 * r2;
+    let pair = |i: usize| e[i] + e[i + 1] * r;
+    let (b0, b1, b2) = (pair(0) + pair(2) * r2, pair(4) + pair(6) * r2, pair(8) + pair(10) * r2);
+    let p = (b0 + b1 * r4) + b2 * (r4 * r4);
+    let em1 = r + r2 * p;
     let er = one + (em1 + c * (em1 + one));
     // k in two halves, each within [−538, 512].
     let k1 = (k * R::splat(0.5)).round_nearest();
