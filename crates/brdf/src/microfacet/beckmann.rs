@@ -92,6 +92,9 @@ impl Beckmann {
     #[inline(always)]
     pub(crate) fn d_lanes<R: Real>(&self, h: V3<R>) -> R {
         let zero = R::splat(0.0);
+        if R::all(h.z.le(zero)) {
+            return zero;
+        }
         let (x, y) = (h.x / R::splat(self.ax), h.y / R::splat(self.ay));
         let z2 = h.z * h.z;
         // 0 − t rather than −t: the same value, but a NaN keeps its sign (a negated NaN meeting
@@ -116,8 +119,11 @@ impl Beckmann {
         let zero = R::splat(0.0);
         let (x, y) = (R::splat(self.ax) * w.x, R::splat(self.ay) * w.y);
         let r = (x * x + y * y).sqrt();
-        let l = R::select(r.eq(zero), zero, lambda_of_a(w.z / r));
-        R::select(w.z.le(zero), R::splat(f64::INFINITY), l)
+        let (below, pole) = (w.z.le(zero), r.eq(zero));
+        // Where every lane is below the horizon or at the pole, no Λ (the scalar early return).
+        let l = if R::all(R::or(below, pole)) { zero } else { lambda_of_a(w.z / r) };
+        let l = R::select(pole, zero, l);
+        R::select(below, R::splat(f64::INFINITY), l)
     }
 
     /// A normal drawn with density D(h) cos θh.

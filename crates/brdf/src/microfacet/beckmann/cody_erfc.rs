@@ -151,6 +151,9 @@ pub(super) fn erfc_with_exp(x: f64, e: f64) -> f64 {
 pub(in crate::microfacet) fn lambda_of_a<R: Real>(a: R) -> R {
     let (zero, half) = (R::splat(0.0), R::splat(0.5));
     let (small, four, cut) = (R::splat(SMALL), R::splat(4.0), R::splat(26.0));
+    if R::all(a.gt(cut)) {
+        return zero;
+    }
     // 0 − a², not −a · a: a NaN keeps its sign (see `Beckmann::d_lanes`).
     let e = exp(zero - a * a);
     let inv_sqrt_pi = R::splat(FRAC_1_SQRT_PI);
