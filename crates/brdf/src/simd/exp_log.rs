@@ -155,6 +155,13 @@ pub fn exp<R: Real>(x: R) -> R {
     let p = (b0 + b1 * r4) + b2 * (r4 * r4);
     let em1 = r + r2 * p;
     let er = one + (em1 + c * (em1 + one));
+    // Where every lane's 2ᵏ is normal, one factor: er · 2ᵏ rounded once, which is also what
+    // the two steps below give (their first product is exact), so the shortcut changes no bit
+    // (and shortens the scalar D's and Λ's chain of dependent operations).
+    let in_range = R::and(k.ge(R::splat(-1022.0)), k.le(R::splat(1023.0)));
+    if R::all(in_range) {
+        return er * R::pow2i(k);
+    }
     // k in two halves, each within [−538, 512].
     let k1 = (k * R::splat(0.5)).round_nearest();
     (er * R::pow2i(k1)) * R::pow2i(k - k1)
