@@ -86,22 +86,25 @@ impl Beckmann {
         self.d_lanes(V3::of(h))
     }
 
-    /// D(h) for a unit `h` as a [`Real`] kernel: 0 for `h_z ≤ 0` and where the exponential
-    /// underflows to 0 (also at `h_z² = 0`, which would otherwise be 0/0), NaN kept; a lane is
-    /// bit for bit [`Beckmann::d`].
+    /// D(h) for a unit `h` as a [`Real`] kernel, `exp(−(hx²/αx² + hy²/αy²) q) q² / (π αx αy)`
+    /// with q = 1/hz²: 0 for `h_z ≤ 0` and where the exponential underflows to 0 (also at
+    /// `h_z² = 0`, which would otherwise be 0 · ∞), NaN kept; a lane is bit for bit
+    /// [`Beckmann::d`].
     #[inline(always)]
     pub(crate) fn d_lanes<R: Real>(&self, h: V3<R>) -> R {
         let zero = R::splat(0.0);
         if R::all(h.z.le(zero)) {
             return zero;
         }
-        let (x, y) = (h.x / R::splat(self.ax), h.y / R::splat(self.ay));
-        let z2 = h.z * h.z;
+        // One division on the chain (1/h_z², for the exponent and the h_z⁴ of the
+        // denominator), the constants' off it: the scalar D is latency-bound.
+        let (x, y) = (h.x * R::splat(1.0 / self.ax), h.y * R::splat(1.0 / self.ay));
+        let q = R::splat(1.0) / (h.z * h.z);
         // 0 − t rather than −t: the same value, but a NaN keeps its sign (a negated NaN meeting
         // an unnegated one makes the result's bits depend on the operands' order, which the
         // compiler may choose differently for `f64` and lanes).
-        let e = exp((zero - (x * x + y * y)) / z2);
-        let v = R::splat(FRAC_1_PI) * e / (R::splat(self.ax * self.ay) * z2 * z2);
+        let e = exp((zero - (x * x + y * y)) * q);
+        let v = R::splat(FRAC_1_PI / (self.ax * self.ay)) * e * (q * q);
         R::select(R::or(h.z.le(zero), e.eq(zero)), zero, v)
     }
 
