@@ -17,6 +17,10 @@
 //! form (e^{−a²}/(a√π) − erfc a)/2: 1,019 (1 + a²) ulp, from the cancellation of its two terms
 //! for large a, which the form z P/Q below does not have). Tests: `erfc_matches_libm`,
 //! `lambda_matches_high_precision_values`.
+//!
+//! Λ now takes e^{−a²} from the [`exp`] kernel (within 1 ulp of libm's) and runs in lanes;
+//! measured again (mpmath at 60 digits, 20,000 evenly spaced points of [0.01, 26]):
+//! |error| ≤ 4.8 (1 + a²) ε relative, ε = 2⁻⁵² (1.96, 4.78 and 0.54 on the three intervals).
 
 use super::quantile::estrin7;
 use crate::simd::{Real, exp_log::exp};
