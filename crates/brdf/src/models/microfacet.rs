@@ -302,10 +302,24 @@ impl Microfacet {
     #[inline(never)]
     fn sample_general_at(&self, at: &GeneralAt, u: DVec2) -> Option<BrdfSample> {
         let (wi, h, d) = self.draw_general_at(at, u)?;
+        self.weigh_general_at(at, wi, h, d, self.ndf.lambda(wi))
+    }
+
+    /// The rest of [`Microfacet::sample_general_at`] after its draw (wi, h', D(h')), given
+    /// Λ(wi): its density and weight (out of line, so that the scalar call and the batch,
+    /// whose Λ(wi) come from lanes, run the same code).
+    #[inline(never)]
+    fn weigh_general_at(
+        &self,
+        at: &GeneralAt,
+        wi: DVec3,
+        h: DVec3,
+        d: f64,
+        lambda_i: f64,
+    ) -> Option<BrdfSample> {
         let wo = at.wo;
         let c = wo.dot(h);
         let lambda_o = at.lambda_o;
-        let lambda_i = self.ndf.lambda(wi);
         match self.sampling {
             MicrofacetSampling::Ndf => {
                 let pdf = d * h.z / (4.0 * c);
@@ -344,6 +358,39 @@ impl Microfacet {
         // 1/(wo·h), and the sample must agree with `pdf(wi, wo)`.
         let h = (wi + wo).normalize();
         Some((wi, h, self.ndf.d(h)))
+    }
+
+    /// [`Brdf::sample_many`] of a Beckmann model: the draws one at a time (the visible slopes'
+    /// inversion iterates), their Λ(wi) four lanes at a time, what depends on `wo` alone
+    /// (Λ(wo), the slopes' setup) once: element `i` is bit for bit `sample(wo, u[i])`.
+    fn beckmann_sample_many(&self, b: &Beckmann, wo: DVec3, u: &Uniforms, out: &mut SampleBatch) {
+        let n = u.len();
+        out.resize(n);
+        let Some(at) = self.general_at(wo) else {
+            for i in 0..n {
+                out.set(i, None);
+            }
+            return;
+        };
+        for i in (0..n).step_by(LANES) {
+            let end = (i + LANES).min(n);
+            let draws: [_; LANES] = std::array::from_fn(|l| {
+                (i + l < end).then(|| self.draw_general_at(&at, u.get(i + l))).flatten()
+            });
+            // A failed draw's lane holds the pole (Λ = 0, and unused).
+            let wi = draws.map(|d| d.map_or(DVec3::Z, |d| d.0));
+            let lanes = V3::new(
+                f64x4::new(wi.map(|w| w.x)),
+                f64x4::new(wi.map(|w| w.y)),
+                f64x4::new(wi.map(|w| w.z)),
+            );
+            let lambda_i = b.lambda_lanes(lanes).to_array();
+            for l in 0..end - i {
+                let s = draws[l]
+                    .and_then(|(wi, h, d)| self.weigh_general_at(&at, wi, h, d, lambda_i[l]));
+                out.set(i + l, s);
+            }
+        }
     }
 
     /// [`Brdf::sample_directions_many`] of a Beckmann model sampled by visible normals: the
@@ -501,16 +548,12 @@ impl Brdf for Microfacet {
         }
     }
 
-    /// GGX four lanes at a time; Beckmann one draw at a time, what depends on `wo` alone
-    /// (Λ(wo), the visible slopes' setup) once.
+    /// GGX four lanes at a time; Beckmann one draw at a time but its Λ(wi) in lanes, what
+    /// depends on `wo` alone (Λ(wo), the visible slopes' setup) once.
     fn sample_many(&self, wo: DVec3, u: &Uniforms, out: &mut SampleBatch) {
-        let Some((k, draw)) = self.ggx() else {
-            out.resize(u.len());
-            let at = self.general_at(wo);
-            for i in 0..u.len() {
-                out.set(i, at.as_ref().and_then(|at| self.sample_general_at(at, u.get(i))));
-            }
-            return;
+        let (k, draw) = match &self.ndf {
+            Ndf::Ggx(g) => (g.kernel(), self.ggx_draw()),
+            Ndf::Beckmann(b) => return self.beckmann_sample_many(b, wo, u, out),
         };
         let n = u.len();
         out.resize(n);
