@@ -23,6 +23,7 @@
 //!   exact-range steps 2^⌊k/2⌉ · 2^(k − ⌊k/2⌉) (k reaches −1075 where eˣ is subnormal and
 //!   1024 just below the overflow, outside [`Real::pow2i`]'s [−1022, 1023]): the first product
 //!   is exact, the second rounds once, to a subnormal or 0 below 2⁻¹⁰²² and to ∞ above.
+//!   Where every lane's k is in [−1022, 1023] one factor 2ᵏ does it, with the same rounding.
 
 use super::Real;
 
