@@ -80,7 +80,7 @@ impl Beckmann {
         (self.ax, self.ay)
     }
 
-    /// D(h) for a unit `h`; 0 for `h_z ≤ 0` (by [`Beckmann::d_lanes`]).
+    /// D(h) for a unit `h`; 0 for `h_z ≤ 0` (by the lane kernel `d_lanes`).
     #[inline]
     pub fn d(&self, h: DVec3) -> f64 {
         self.d_lanes(V3::of(h))
@@ -108,7 +108,7 @@ impl Beckmann {
         R::select(R::or(h.z.le(zero), e.eq(zero)), zero, v)
     }
 
-    /// Smith's Λ(w) for a unit `w`; +∞ for `w_z ≤ 0` (G1 = 0) (by [`Beckmann::lambda_lanes`]).
+    /// Smith's Λ(w) for a unit `w`; +∞ for `w_z ≤ 0` (G1 = 0) (by the lane kernel `lambda_lanes`).
     #[inline]
     pub fn lambda(&self, w: DVec3) -> f64 {
         self.lambda_lanes(V3::of(w))
