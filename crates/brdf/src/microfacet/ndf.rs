@@ -310,8 +310,10 @@ impl Ndf {
     /// for an isotropic distribution, and for GGX: its heavy-tailed lobe is not peaked in the
     /// azimuth far from its axis as a Gaussian one is, and the warped cells of the max-albedo
     /// search saved 17 % of GGX (0.1, 0.4)'s evaluations but cost 13–15 % more CPU time
-    /// (measured against main, `brdfkit verify`, the scan's check rule then at 5 points),
-    /// while Beckmann (0.05, 0.2)'s scan and settling spent 28 % fewer evaluations.
+    /// (measured against main, `brdfkit verify`, the scan's check rule then at 5 points; again
+    /// with the 4-point check rule and the warp in lanes: 2 % fewer albedos computed, 0.71–0.87
+    /// → 0.86–0.94 CPU s for the energy check), while Beckmann (0.05, 0.2)'s scan and settling
+    /// spent 28 % fewer evaluations.
     pub fn elongation(&self, wo: DVec3) -> Option<crate::Elongation> {
         let (x, y) = self.alpha();
         match self {
