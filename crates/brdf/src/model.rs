@@ -50,7 +50,9 @@ pub trait Brdf: Send + Sync {
     /// The lines of the incident hemisphere along which `eval(·, wo)` and `pdf(·, wo)` may have
     /// kinks or jumps, for models that are smooth between them (tables). Integrators align
     /// their panels with these lines instead of searching for the kinks. `None` (the default)
-    /// means "no such structure is known".
+    /// means "no such structure is known". A model with a [`Brdf::lobe`] is not smooth
+    /// between lines that ignore it: the albedo integrators use the grid only for models that
+    /// declare no lobe.
     fn incident_grid(&self, _wo: DVec3) -> Option<IncidentGrid> {
         None
     }

@@ -150,3 +150,42 @@ fn error_estimates_bound_the_true_errors() {
     // exercised.
     assert!(checked.0 >= 15 && checked.1 >= 10, "non-converged: {checked:?}");
 }
+
+/// Ashikhmin–Shirley (100, 1000), a lobe of exponents up to 1000 with a kink at θi = θo: its
+/// albedo by the engine and by the scan's cells agrees with a third method, the mean of
+/// f cos θi / pdf over its own draws (2·10⁵, seeded; the sampler itself is the `sampling`
+/// check's), within five standard errors and the integral's own error estimate, at oblique
+/// and grazing θo. While the model gave its kink as an `incident_grid`, both integrated two
+/// (θ, φ) cells whose rules missed the lobe: 0.2495 ± 1.6e-2 against 0.3912 at θo = 85°.
+#[test]
+fn ashikhmin_shirley_albedos_agree_with_the_mean_sample_weight() {
+    use rand::{RngExt, SeedableRng};
+    let spec = "AshikhminShirley(nu: 100, nv: 1000, rs: 0.05, rd: 0.5)";
+    let m = brdf::spec::load_model(spec).unwrap();
+    for theta in [70f64, 85.0, 89.0] {
+        let (t, p) = (theta.to_radians(), 0.4);
+        let wo = brdf::geometry::spherical_direction(t, p);
+        let mut rng = rand_pcg::Pcg64::seed_from_u64(7);
+        let n = 200_000;
+        let (mut sum, mut sum2) = (0.0, 0.0);
+        for _ in 0..n {
+            let u = glam::DVec2::new(rng.random(), rng.random());
+            let w = m.sample(wo, u).map_or(0.0, |s| s.weight.0[0]);
+            sum += w;
+            sum2 += w * w;
+        }
+        let mean = sum / n as f64;
+        let sigma = ((sum2 / n as f64 - mean * mean) / n as f64).sqrt();
+        // The comparison resolves an error of 5 % (the grid's was 36 %).
+        assert!(5.0 * sigma < 0.05 * mean, "θo = {theta}: the mean weight {mean} ± {sigma}");
+        let engine = albedo(m.as_ref(), t, p, &IntegrationConfig::default()).unwrap();
+        let scan = albedo_estimate(m.as_ref(), t, p, &Effort::SCAN, f64::INFINITY).unwrap();
+        for (what, a) in [("engine", engine), ("scan", scan)] {
+            let d = (a.channels[0] - mean).abs();
+            assert!(
+                d <= 5.0 * sigma + a.error_estimate,
+                "{what}, θo = {theta}: {a:?} against the mean weight {mean} ± {sigma}"
+            );
+        }
+    }
+}

@@ -219,9 +219,11 @@ impl Brdf for AshikhminShirley {
         Some(LobeHint { axis: reflect_about_normal(wo), width: width.min(FRAC_PI_2), elongation })
     }
 
-    fn incident_grid(&self, wo: DVec3) -> Option<crate::IncidentGrid> {
-        Some(super::kinks::kink_grid(wo, false))
-    }
+    // No `incident_grid`: a grid promises a model smooth between its lines, and the lobe
+    // (exponents up to thousands) is not. With the kink θi = θo as its grid, the integrators
+    // took two cells in (θ, φ) whose tensor rules both missed the lobe: at θo = 85° the albedo
+    // came out 0.2495 ± 1.6e-2 against 0.39124 (tests/albedo_errors.rs,
+    // `ashikhmin_shirley_albedos_agree_with_the_mean_sample_weight`).
 
     fn pdf_grid(&self, _wo: DVec3) -> Option<crate::IncidentGrid> {
         None

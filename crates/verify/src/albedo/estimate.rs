@@ -86,13 +86,14 @@ pub fn albedo_estimate(
     let g = |wi: DVec3| model.eval_cos(wi, wo);
     let mut evaluations = 0;
     let mut orders = effort.orders;
-    let cells = match model.incident_grid(wo) {
+    let declared = model.lobe(wo);
+    // A grid only for a model without a lobe (see `Brdf::incident_grid`).
+    let cells = match model.incident_grid(wo).filter(|_| declared.is_none()) {
         Some(grid) => {
             orders = effort.grid_orders;
             Cells::grid(&grid)
         }
         None => {
-            let declared = model.lobe(wo);
             let hint = match declared {
                 Some(h) => Some(h),
                 None => {

@@ -102,7 +102,9 @@ pub fn albedo(
             }
             v[c]
         };
-        let grid = model.incident_grid(wo);
+        // A grid only for a model without a lobe: cells between lines that ignore a lobe are
+        // not smooth (see `Brdf::incident_grid`).
+        let grid = model.incident_grid(wo).filter(|_| hint.is_none());
         let r = integrate_on_grid_or(&g, Domain::UpperHemisphere, grid.as_ref(), config, || {
             integrate(&g, Domain::UpperHemisphere, hint, config)
         })
