@@ -204,7 +204,7 @@ impl Microfacet {
         let skip = R::or(none, shape.eq(zero));
         let f = match self.fresnel {
             Fresnel::One => [shape; 3],
-            f => f.eval_lanes(wo.dot(h)).map(|f| f * shape),
+            f => fresnel_times(&f, wo.dot(h), shape),
         };
         f.map(|f| R::select(skip, zero, f))
     }
@@ -270,7 +270,7 @@ impl Microfacet {
     fn vndf_den(&self, b: &Beckmann, wo: DVec3) -> f64 {
         match self.sampling {
             MicrofacetSampling::Ndf => 0.0,
-            _ => 4.0 * (1.0 + b.lambda(wo)) * wo.z,
+            _ => vndf_denominator(b.lambda(wo), wo.z),
         }
     }
 
@@ -287,7 +287,7 @@ impl Microfacet {
             (Ndf::Ggx(_), _) => None,
         };
         let lambda_o = self.ndf.lambda(wo);
-        Some(GeneralAt { wo, lambda_o, vndf_den: 4.0 * (1.0 + lambda_o) * wo.z, slopes })
+        Some(GeneralAt { wo, lambda_o, vndf_den: vndf_denominator(lambda_o, wo.z), slopes })
     }
 
     /// [`Brdf::sample`] by the distribution's own sampler, D and Λ (Beckmann).
@@ -437,6 +437,13 @@ struct GeneralAt {
     vndf_den: f64,
     /// The distribution and its visible slopes' setup at `wo` (visible-normal sampling).
     slopes: Option<(Beckmann, VisibleSlopes)>,
+}
+
+/// 4 (1 + Λ(wo)) cos θo, the visible-normal density's denominator (Heitz 2014, eq. 38:
+/// D_wo(h) = G1(wo) max(0, wo·h) D(h) / cos θo, and wi's density D_wo(h)/(4 wo·h)).
+#[inline(always)]
+fn vndf_denominator(lambda_o: f64, cos_o: f64) -> f64 {
+    4.0 * (1.0 + lambda_o) * cos_o
 }
 
 /// The visible-normal density D(h')/(4 (1 + Λ(wo)) cos θo) of a Beckmann draw, `None` when it
