@@ -70,6 +70,17 @@ pub trait Brdf: Send + Sync {
         false
     }
 
+    /// True when f_r is unchanged by mirroring both directions in the xz-plane (y → −y) and
+    /// in the yz-plane (x → −x): an anisotropic model whose axes are x and y (Ward, the
+    /// anisotropic microfacet models, Ashikhmin–Shirley), or an isotropic one whose value
+    /// depends on φi − φo only through its cosine. The albedo is then the same at
+    /// (θo, ±φo) and (θo, π ± φo), and `verify`'s energy scan covers a quarter of the
+    /// hemisphere — after checking the claim on pairs of directions. The default, `false`, is
+    /// always safe.
+    fn is_mirror_symmetric(&self) -> bool {
+        false
+    }
+
     /// f_r · max(cos θi, 0): the integrand of the reflection equation under unit illumination.
     fn eval_cos(&self, wi: DVec3, wo: DVec3) -> Rgb {
         self.eval(wi, wo) * wi.z.max(0.0)
@@ -247,6 +258,7 @@ macro_rules! forward_brdf {
             fn incident_grid(&self, wo: DVec3) -> Option<IncidentGrid> { (**self).incident_grid(wo) }
             fn pdf_grid(&self, wo: DVec3) -> Option<IncidentGrid> { (**self).pdf_grid(wo) }
             fn is_isotropic(&self) -> bool { (**self).is_isotropic() }
+            fn is_mirror_symmetric(&self) -> bool { (**self).is_mirror_symmetric() }
             fn eval_cos(&self, wi: DVec3, wo: DVec3) -> Rgb { (**self).eval_cos(wi, wo) }
             fn eval_many(&self, wo: DVec3, wi: &Directions, out: &mut RgbBatch) { (**self).eval_many(wo, wi, out) }
             fn eval_cos_many(&self, wo: DVec3, wi: &Directions, out: &mut RgbBatch) { (**self).eval_cos_many(wo, wi, out) }

@@ -232,6 +232,11 @@ impl Brdf for AshikhminShirley {
     fn is_isotropic(&self) -> bool {
         self.nu == self.nv
     }
+
+    /// The exponent depends on h_x² and h_y², the rest on dot products.
+    fn is_mirror_symmetric(&self) -> bool {
+        true
+    }
 }
 
 #[cfg(test)]

@@ -70,6 +70,11 @@ impl Brdf for Lambertian {
         true
     }
 
+    /// Its value depends on φi − φo only through cos(φi − φo) (or wi·wo).
+    fn is_mirror_symmetric(&self) -> bool {
+        true
+    }
+
     fn albedo_estimate(&self, _wo: DVec3) -> Option<f64> {
         Some(self.albedo.mean())
     }

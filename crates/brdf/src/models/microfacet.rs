@@ -608,6 +608,12 @@ impl Brdf for Microfacet {
         self.ndf.is_isotropic()
     }
 
+    /// The distribution's axes are x and y: D, Λ and the Fresnel term depend on the slopes'
+    /// squares and on dot products, unchanged by y → −y and by x → −x.
+    fn is_mirror_symmetric(&self) -> bool {
+        true
+    }
+
     fn microfacet(&self) -> Option<&dyn MicrofacetDistribution> {
         Some(self)
     }

@@ -169,6 +169,11 @@ impl Brdf for OrenNayar {
     fn is_isotropic(&self) -> bool {
         true
     }
+
+    /// Its value depends on φi − φo only through cos(φi − φo) (or wi·wo).
+    fn is_mirror_symmetric(&self) -> bool {
+        true
+    }
 }
 
 #[cfg(test)]

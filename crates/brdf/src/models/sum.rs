@@ -219,6 +219,10 @@ impl Brdf for Sum {
         self.lobes.iter().all(|l| l.is_isotropic())
     }
 
+    fn is_mirror_symmetric(&self) -> bool {
+        self.lobes.iter().all(|l| l.is_mirror_symmetric())
+    }
+
     fn albedo_estimate(&self, wo: DVec3) -> Option<f64> {
         Some((0..self.lobes.len()).map(|k| self.estimate(k, wo)).sum())
     }

@@ -259,6 +259,11 @@ impl Brdf for Ward {
     fn is_isotropic(&self) -> bool {
         self.ax == self.ay
     }
+
+    /// The exponent depends on H_x² and H_y², the rest on cosines.
+    fn is_mirror_symmetric(&self) -> bool {
+        true
+    }
 }
 
 #[cfg(test)]
