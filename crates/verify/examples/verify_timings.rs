@@ -1,7 +1,7 @@
 //! Wall-clock time of each of the seven general checks on the built-in models and on models
 //! written as a user would (no lobe hint: `tests/user_models/`), each next to its built-in
 //! counterpart, in the same run — and next to the built-in model with its hints hidden
-//! (`HintsHidden`: its own vectorised code, no `lobe` and no grids), which separates what
+//! (`HintsHidden`: its own vectorised code and declared symmetries, no `lobe` and no grids), which separates what
 //! finding the lobe costs from what the user's scalar code costs.
 //!
 //! `cargo run --release -p verify --example verify_timings`
@@ -62,6 +62,9 @@ impl Brdf for HintsHidden {
     }
     fn is_isotropic(&self) -> bool {
         self.0.is_isotropic()
+    }
+    fn is_mirror_symmetric(&self) -> bool {
+        self.0.is_mirror_symmetric()
     }
     fn eval_cos(&self, wi: DVec3, wo: DVec3) -> Rgb {
         self.0.eval_cos(wi, wo)

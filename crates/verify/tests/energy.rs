@@ -9,7 +9,7 @@ use std::f64::consts::PI;
 
 use brdf::geometry::spherical_direction;
 use brdf::{Brdf, Lambertian, Rgb};
-use broken_models::{AnisotropicLambertian, ConeGain, GainRegion};
+use broken_models::{AnisotropicLambertian, ConeGain, DeclaresSymmetry, GainRegion};
 use glam::DVec3;
 use user_models::{UserGgx, UserPhong};
 use verify::checks::Figures;
@@ -150,4 +150,66 @@ fn the_same_models_without_their_gains_pass() {
     // F = 1: the single-scattering albedo stays below 1, approaching it at grazing.
     assert!(f.max_albedo < 1.0 && f.argmax_theta_o_deg > 89.0, "{summary}");
     let _ = (PI, DVec3::Z);
+}
+
+/// A model that declares a symmetry its gain breaks — mirror symmetry, with a 2° cone outside
+/// the quarter 0 ≤ φo ≤ π/2 the scan would then cover (mid-hemisphere, grazing); isotropy,
+/// with the same cones off φo = 0 — fails: the check of the claim sees the asymmetry, reports
+/// it, and the whole hemisphere is scanned, so the gain is found where it is.
+#[test]
+fn a_false_symmetry_claim_is_caught_and_the_gain_found() {
+    for (theta, phi) in [(45.0, 200.0), (88.5, 300.0)] {
+        for (isotropic, mirror, claim) in [(false, true, "mirror"), (true, false, "isotropic")] {
+            let centre = spherical_direction(deg(theta), deg(phi));
+            let gain = ConeGain {
+                inner: lambertian(0.98),
+                region: GainRegion::Cone { centre, half_angle: deg(2.0) },
+                gain: 0.05,
+            };
+            let m = DeclaresSymmetry { inner: Box::new(gain), isotropic, mirror };
+            let (passed, summary, f) = energy(&m);
+            assert!(!passed, "{}: {summary}", m.name());
+            let why = format!("the declared {claim} symmetry does not hold");
+            assert!(summary.starts_with(&why), "{}: {summary}", m.name());
+            assert!(!f.symmetry.holds && f.symmetry.max_relative_difference > 0.01, "{summary}");
+            assert!(summary.contains("gains energy"), "{summary}");
+            let at = spherical_direction(deg(f.argmax_theta_o_deg), deg(f.argmax_phi_o_deg));
+            assert!(at.dot(centre) > deg(2.0).cos(), "maximum outside the cone: {summary}");
+            assert!((f.max_albedo - 0.98 * 1.05).abs() <= 1e-9 + f.error_estimate, "{summary}");
+        }
+    }
+}
+
+/// A mirror-symmetric model is scanned over the quarter only (1133 directions, every direction
+/// of the hemisphere within 1.6° of one of them or of a mirror image), and its claim checked:
+/// a correct anisotropic GGX passes with its claim shown; 2° cones of gain at a direction and its
+/// three mirror images (the gain keeps the symmetry) are found, outside the quarter as inside.
+#[test]
+fn mirror_symmetric_models_are_scanned_over_a_quarter() {
+    let ggx = brdf::spec::load_model("Microfacet(distribution: GGX, alpha: (0.1, 0.4))").unwrap();
+    assert!(ggx.is_mirror_symmetric() && !ggx.is_isotropic());
+    let (passed, summary, f) = energy(ggx.as_ref());
+    assert!(passed, "{summary}");
+    // Every direction of the hemisphere's scan set compared with its image in the quarter.
+    let pairs =
+        verify::albedo::ScanSet::hemisphere().directions.len() * verify::checks::symmetry::INCIDENT;
+    assert!(f.symmetry.holds && f.symmetry.pairs_evaluated >= pairs, "{:?}", f.symmetry);
+    assert!(f.symmetry.max_relative_difference <= 1e-12, "{:?}", f.symmetry);
+    assert_eq!(f.scan.len(), verify::albedo::ScanSet::quarter().directions.len());
+    assert!(f.scan.iter().all(|a| (-1e-9..=90.0 + 1e-9).contains(&a.phi_o_deg)));
+    for (theta, phi) in [(1.5, 40.0), (45.0, 200.0), (88.5, 300.0)] {
+        let centre = spherical_direction(deg(theta), deg(phi));
+        let m = ConeGain {
+            inner: lambertian(0.98),
+            region: GainRegion::MirroredCones { centre, half_angle: deg(2.0) },
+            gain: 0.05,
+        };
+        assert!(m.is_mirror_symmetric() && !m.is_isotropic());
+        let (passed, summary, f) = energy(&m);
+        assert!(!passed && summary.starts_with("gains energy"), "{}: {summary}", m.name());
+        assert!(f.symmetry.holds, "{summary}");
+        let at = spherical_direction(deg(f.argmax_theta_o_deg), deg(f.argmax_phi_o_deg));
+        assert!(m.region.contains(at), "maximum outside the cones: {summary}");
+        assert!((f.max_albedo - 0.98 * 1.05).abs() <= 1e-9 + f.error_estimate, "{summary}");
+    }
 }

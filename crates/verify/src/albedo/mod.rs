@@ -17,7 +17,9 @@ mod search;
 
 pub use estimate::{ANISOTROPIC_SECTORS, Effort, albedo_estimate};
 use search::golden_max;
-pub use search::{LOCAL_MAXIMA, MAX_ENGINE_SETTLES, MaxAlbedo, ScanSet, max_albedo};
+pub use search::{
+    LOCAL_MAXIMA, MAX_ENGINE_SETTLES, MaxAlbedo, ScanSet, Symmetry, max_albedo, max_albedo_on,
+};
 
 /// ρ(wo) for one outgoing direction.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]

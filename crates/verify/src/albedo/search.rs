@@ -7,7 +7,10 @@
 //!    model, θo every 0.5° at φo = 0 (181 directions); otherwise a spherical Fibonacci set of
 //!    4096 directions with the pole and a ring along the horizon (4289 directions, every
 //!    direction of the hemisphere within [`ScanSet::covering`] = 1.6° of one of them; the
-//!    test `the_hemisphere_set_covers_every_direction` measures it). Each estimate is only as
+//!    test `the_hemisphere_set_covers_every_direction` measures it), folded into the quarter
+//!    0 ≤ φo ≤ π/2 for a model whose value is unchanged by the mirrors x → −x and y → −y
+//!    ([`Brdf::is_mirror_symmetric`]; 1133 directions, the same covering up to mirror
+//!    images). Each estimate is only as
 //!    accurate as showing it below the ceiling 1 + tolerance needs (down to 1e-3 of the
 //!    albedo where it is far below), and carries an error bound.
 //! 2. **Settle.** Every scan point whose value plus its error reaches the ceiling, highest
@@ -35,8 +38,9 @@
 //! A gain is found when it covers a scan point: any cone of half-angle 1.6° (isotropic
 //! models: any band of θo 0.5° wide) holds one, and there the estimate's bound makes the
 //! point a gain or sends it to be settled. What the scan cannot see: a gain confined to a
-//! smaller cone, and, for a model that says it is isotropic, a gain at another azimuth than
-//! φo = 0 (the claim is trusted, as by every check).
+//! smaller cone, and, for a model that declares a symmetry, a gain outside the symmetry's
+//! domain that the check of the claim on pairs of directions did not see
+//! ([`crate::checks::symmetry`]; [`max_albedo`] itself trusts the claim).
 
 use std::collections::HashMap;
 use std::f64::consts::{PI, TAU};
@@ -75,6 +79,45 @@ pub struct ScanSet {
     pub covering: f64,
     /// The step between neighbours (radians), the bracket of the golden sections.
     pub step: f64,
+    /// The symmetry the set relies on: the albedo at a direction not in the domain is the
+    /// albedo at its image in it.
+    pub symmetry: Symmetry,
+}
+
+/// The symmetries of a model's albedo that a scan set can rely on: what the model declares
+/// ([`Brdf::is_isotropic`], [`Brdf::is_mirror_symmetric`]), checked by the energy check
+/// before it is relied on ([`crate::checks::symmetry`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Symmetry {
+    /// None: the whole hemisphere.
+    None,
+    /// Mirrors in the xz- and yz-planes: the quarter 0 ≤ φo ≤ π/2.
+    Mirror,
+    /// Rotations about the normal: the line φo = 0.
+    Isotropic,
+}
+
+impl Symmetry {
+    /// The symmetry a model declares, isotropy first.
+    pub fn declared(model: &dyn Brdf) -> Symmetry {
+        if model.is_isotropic() {
+            Symmetry::Isotropic
+        } else if model.is_mirror_symmetric() {
+            Symmetry::Mirror
+        } else {
+            Symmetry::None
+        }
+    }
+
+    /// Its name in reports.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Symmetry::None => "none",
+            Symmetry::Mirror => "mirror",
+            Symmetry::Isotropic => "isotropic",
+        }
+    }
 }
 
 impl ScanSet {
@@ -100,6 +143,7 @@ impl ScanSet {
                     .collect(),
                 covering: 0.5 * step,
                 step,
+                symmetry: Symmetry::Isotropic,
             }
         })
     }
@@ -118,24 +162,62 @@ impl ScanSet {
                 let phi = TAU * (k as f64 + 0.5) / RING as f64;
                 dirs.push(brdf::geometry::spherical_direction(MAX_THETA_O, phi));
             }
-            let step = (TAU / n as f64).sqrt();
-            let reach = (1.5 * step).cos();
-            let neighbours = dirs
-                .iter()
-                .enumerate()
-                .map(|(i, a)| {
-                    (0..dirs.len()).filter(|&j| j != i && a.dot(dirs[j]) >= reach).collect()
-                })
-                .collect();
-            let directions = dirs
-                .iter()
-                .map(|&w| {
-                    let (t, p) = brdf::geometry::spherical_angles(w);
-                    (t.min(MAX_THETA_O), p)
-                })
-                .collect();
-            ScanSet { directions, neighbours, covering: 1.6f64.to_radians(), step }
+            ScanSet::of_directions(&dirs, Symmetry::None)
         })
+    }
+
+    /// The hemisphere set folded into the quarter 0 ≤ φo ≤ π/2 by the mirrors
+    /// (x, y, z) → (|x|, |y|, z): every direction of the set in the quarter, and the image of
+    /// every direction outside it within [`ScanSet::covering`] of it (about 1150 directions).
+    /// A direction of the hemisphere is then within `covering` of a direction of this set or
+    /// of a mirror image of one: its image in the quarter is no farther from the image of its
+    /// nearest hemisphere point than it is from that point.
+    pub fn quarter() -> &'static ScanSet {
+        static SET: OnceLock<ScanSet> = OnceLock::new();
+        SET.get_or_init(|| {
+            let full = ScanSet::hemisphere();
+            let fold = |w: DVec3| DVec3::new(w.x.abs(), w.y.abs(), w.z);
+            let reach = (2.0 * full.covering).cos();
+            let mut dirs: Vec<DVec3> = Vec::new();
+            for &(t, p) in &full.directions {
+                let w = brdf::geometry::spherical_direction(t, p);
+                let image = fold(w);
+                if w.dot(image) >= reach && !dirs.iter().any(|d| d.dot(image) > 1.0 - 1e-12) {
+                    dirs.push(image);
+                }
+            }
+            ScanSet::of_directions(&dirs, Symmetry::Mirror)
+        })
+    }
+
+    /// The set for a symmetry: [`ScanSet::isotropic`], [`ScanSet::quarter`] or
+    /// [`ScanSet::hemisphere`].
+    pub fn for_symmetry(symmetry: Symmetry) -> &'static ScanSet {
+        match symmetry {
+            Symmetry::Isotropic => ScanSet::isotropic(),
+            Symmetry::Mirror => ScanSet::quarter(),
+            Symmetry::None => ScanSet::hemisphere(),
+        }
+    }
+
+    /// A set of the hemisphere's density (the step of 4096 Fibonacci directions) whose
+    /// neighbours are the directions within 1.5 steps.
+    fn of_directions(dirs: &[DVec3], symmetry: Symmetry) -> ScanSet {
+        let step = (TAU / 4096.0).sqrt();
+        let reach = (1.5 * step).cos();
+        let neighbours = dirs
+            .iter()
+            .enumerate()
+            .map(|(i, a)| (0..dirs.len()).filter(|&j| j != i && a.dot(dirs[j]) >= reach).collect())
+            .collect();
+        let directions = dirs
+            .iter()
+            .map(|&w| {
+                let (t, p) = brdf::geometry::spherical_angles(w);
+                (t.min(MAX_THETA_O), p)
+            })
+            .collect();
+        ScanSet { directions, neighbours, covering: 1.6f64.to_radians(), step, symmetry }
     }
 }
 
@@ -170,6 +252,8 @@ pub struct MaxAlbedo {
     pub scan: Vec<Albedo>,
     /// The scan's covering angle (radians, see [`ScanSet::covering`]).
     pub scan_covering: f64,
+    /// The symmetry the scan relied on (its directions cover the domain of that symmetry).
+    pub scan_symmetry: Symmetry,
     /// Scan directions the engine showed above the ceiling (the search stops at the first).
     pub gains: usize,
     /// Scan directions neither shown below the ceiling nor above it.
@@ -326,8 +410,18 @@ pub fn max_albedo(
     config: &IntegrationConfig,
     ceiling: f64,
 ) -> Result<MaxAlbedo, AlbedoNonFinite> {
-    let isotropic = model.is_isotropic();
-    let set = if isotropic { ScanSet::isotropic() } else { ScanSet::hemisphere() };
+    max_albedo_on(model, ScanSet::for_symmetry(Symmetry::declared(model)), config, ceiling)
+}
+
+/// [`max_albedo`] from a given scan set: the set of the symmetry the model declares, trusted
+/// ([`max_albedo`]), or the one a check of that claim leaves ([`crate::checks::symmetry`]).
+pub fn max_albedo_on(
+    model: &dyn Brdf,
+    set: &ScanSet,
+    config: &IntegrationConfig,
+    ceiling: f64,
+) -> Result<MaxAlbedo, AlbedoNonFinite> {
+    let isotropic = set.symmetry == Symmetry::Isotropic;
     let scan_effort = Effort { coarse_tol: if isotropic { 1e-2 } else { 5e-2 }, ..Effort::SCAN };
     let mut scan: Vec<Albedo> = set
         .directions
@@ -462,6 +556,7 @@ pub fn max_albedo(
         at,
         scan,
         scan_covering: set.covering,
+        scan_symmetry: set.symmetry,
         gains,
         undecided,
         engine,
@@ -474,8 +569,9 @@ mod tests {
     use super::*;
 
     /// Every direction of the upper hemisphere (a finer Fibonacci set, rotated, and the
-    /// horizon ring) lies within `covering` of a direction of the hemisphere set, and the
-    /// isotropic line's points are 0.5° apart.
+    /// horizon ring) lies within `covering` of a direction of the hemisphere set, its image in
+    /// the quarter within `covering` of one of the quarter set, and the isotropic line's
+    /// points are 0.5° apart.
     #[test]
     fn the_hemisphere_set_covers_every_direction() {
         let set = ScanSet::hemisphere();
@@ -503,6 +599,30 @@ mod tests {
             set.covering.to_degrees()
         );
         assert!(set.neighbours.iter().all(|n| n.len() >= 4), "every point has neighbours");
+        // The quarter: every direction's image in 0 ≤ φ ≤ π/2 within the same covering.
+        let quarter = ScanSet::quarter();
+        let images: Vec<DVec3> = quarter
+            .directions
+            .iter()
+            .map(|&(t, p)| brdf::geometry::spherical_direction(t, p))
+            .collect();
+        assert!(images.iter().all(|w| w.x >= 0.0 && w.y >= 0.0), "all in the quarter");
+        let probes = (0..m).map(|i| {
+            let w = fibonacci(i, m, true);
+            DVec3::new((w.x * 0.8 - w.y * 0.6).abs(), (w.x * 0.6 + w.y * 0.8).abs(), w.z)
+        });
+        let horizon = (0..720).map(|k| {
+            let w = brdf::geometry::spherical_direction(MAX_THETA_O, k as f64 * TAU / 720.0);
+            DVec3::new(w.x.abs(), w.y.abs(), w.z)
+        });
+        let worst = probes
+            .chain(horizon)
+            .map(|w| images.iter().map(|d| d.dot(w)).fold(-1.0f64, f64::max).min(1.0).acos())
+            .fold(0.0f64, f64::max);
+        eprintln!("quarter: {} directions, covering {}°", images.len(), worst.to_degrees());
+        assert!(worst <= quarter.covering, "quarter covering {}°", worst.to_degrees());
+        assert!(images.len() < set.directions.len() * 3 / 10, "{} directions", images.len());
+        assert!(quarter.neighbours.iter().all(|n| n.len() >= 2), "every point has neighbours");
         let line = ScanSet::isotropic();
         assert!(line.directions.windows(2).all(|w| w[1].0 - w[0].0 <= 0.5f64.to_radians() + 1e-15));
         assert_eq!(line.directions.last().map(|d| d.0), Some(MAX_THETA_O));

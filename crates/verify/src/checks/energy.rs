@@ -2,14 +2,18 @@
 //! per channel, its maximum located by a search ([`crate::albedo::max_albedo`]): a dense scan
 //! of outgoing directions (a gain covering a cone of 1.6° cannot hide between its points),
 //! every scan point within its error of 1 + tolerance settled by more accurate integrals, the
-//! maximum refined from the scan's best local maxima and computed by the engine.
+//! maximum refined from the scan's best local maxima and computed by the engine. A symmetry
+//! the model declares narrows the scan to its domain once it is checked on pairs of
+//! directions ([`super::symmetry`]); a claim that does not hold fails the check, and the whole
+//! hemisphere is scanned.
 
 use brdf::Brdf;
 use serde::Serialize;
 
 use super::CheckConfig;
+use super::symmetry::{self, SymmetryFigures};
 use super::{CheckName, CheckReport, Figures};
-use crate::albedo::{Albedo, max_albedo};
+use crate::albedo::{Albedo, ScanSet, max_albedo_on};
 use crate::report::NonFiniteValue;
 use crate::tolerance::Tolerances;
 
@@ -80,6 +84,9 @@ pub struct EnergyFigures {
     pub scan_undecided: Vec<AlbedoPoint>,
     /// Albedos computed.
     pub albedos_computed: usize,
+    /// The symmetry the model declares, and its check: the scan covers the claim's domain
+    /// only when it holds.
+    pub symmetry: Box<SymmetryFigures>,
     /// The first non-finite integrand met, if any.
     pub non_finite: Option<NonFiniteValue>,
 }
@@ -87,13 +94,31 @@ pub struct EnergyFigures {
 /// Runs the check.
 pub fn check(model: &dyn Brdf, config: &CheckConfig) -> CheckReport {
     let tol = config.tolerances.energy;
-    match max_albedo(model, &config.integration, 1.0 + tol) {
+    let symmetry = symmetry::check(model, &config.tolerances);
+    let set = ScanSet::for_symmetry(if symmetry.holds {
+        symmetry.declared
+    } else {
+        crate::albedo::Symmetry::None
+    });
+    // A claim that is false is reported first: the albedos are then the whole hemisphere's.
+    let claim = (!symmetry.holds).then(|| {
+        let values = symmetry
+            .values
+            .map_or(String::new(), |(a, b)| format!(": f = {:?} but {:?} at the image", a, b));
+        let at = symmetry.worst.map_or(String::new(), |(p, q)| format!(" ({p} against {q})"));
+        format!(
+            "the declared {} symmetry does not hold{values}{at}; the whole hemisphere scanned: ",
+            symmetry.declared.as_str()
+        )
+    });
+    let claim_text = claim.unwrap_or_default();
+    match max_albedo_on(model, set, &config.integration, 1.0 + tol) {
         Err(e) => {
             let nf = NonFiniteValue::new("f·cos θi", e.wi, e.wo, e.value);
             CheckReport {
                 name: CheckName::EnergyConservation,
                 passed: false,
-                summary: format!("non-finite integrand: {nf}"),
+                summary: format!("{claim_text}non-finite integrand: {nf}"),
                 figures: Figures::Energy(EnergyFigures {
                     max_albedo: f64::NAN,
                     argmax_theta_o_deg: f64::NAN,
@@ -107,42 +132,45 @@ pub fn check(model: &dyn Brdf, config: &CheckConfig) -> CheckReport {
                     scan_gains: 0,
                     scan_undecided: Vec::new(),
                     albedos_computed: 0,
+                    symmetry: Box::new(symmetry),
                     non_finite: Some(nf),
                 }),
             }
         }
         Ok(m) => {
             let max = m.at.max_channel();
-            let passed = violation(&m.at, &config.tolerances).is_none()
-                && m.gains == 0
-                && m.undecided.is_empty();
             let (t, p) = (m.at.theta_o.to_degrees(), m.at.phi_o.to_degrees());
             let error = m.at.error_estimate;
             // A result that ran out of its evaluation budget says so: its ± is the engine's
             // estimate, not a target it met.
             let converged = if m.at.converged { "" } else { ", not converged" };
-            let summary = if passed {
-                format!(
-                    "max albedo {max:.10} at θo = {t:.4}°, φo = {p:.2}° (± {error:.1e}{converged})"
-                )
-            } else if max > 1.0 + tol || m.gains > 0 {
-                format!(
-                    "gains energy: max albedo {max:.10} > 1 at θo = {t:.4}°, φo = {p:.2}° (± {error:.1e}{converged})"
-                )
-            } else if let Some(u) = m.undecided.first() {
-                format!(
-                    "cannot show ρ ≤ 1: {} scan directions within their error of 1 + {tol:.0e}, e.g. ρ = {:.10} ± {:.1e} at θo = {:.4}°, φo = {:.2}° (max albedo {max:.10} ± {error:.1e}{converged} at θo = {t:.4}°, φo = {p:.2}°)",
-                    m.undecided.len(),
-                    u.max_channel(),
-                    u.error_estimate,
-                    u.theta_o.to_degrees(),
-                    u.phi_o.to_degrees()
-                )
-            } else {
-                format!(
-                    "cannot show ρ ≤ 1: max albedo {max:.10} ± {error:.1e}{converged} at θo = {t:.4}°, φo = {p:.2}° reaches past 1 + {tol:.0e}"
-                )
-            };
+            let conserves = violation(&m.at, &config.tolerances).is_none()
+                && m.gains == 0
+                && m.undecided.is_empty();
+            let passed = conserves && symmetry.holds;
+            let summary = claim_text
+                + &if conserves {
+                    format!(
+                        "max albedo {max:.10} at θo = {t:.4}°, φo = {p:.2}° (± {error:.1e}{converged})"
+                    )
+                } else if max > 1.0 + tol || m.gains > 0 {
+                    format!(
+                        "gains energy: max albedo {max:.10} > 1 at θo = {t:.4}°, φo = {p:.2}° (± {error:.1e}{converged})"
+                    )
+                } else if let Some(u) = m.undecided.first() {
+                    format!(
+                        "cannot show ρ ≤ 1: {} scan directions within their error of 1 + {tol:.0e}, e.g. ρ = {:.10} ± {:.1e} at θo = {:.4}°, φo = {:.2}° (max albedo {max:.10} ± {error:.1e}{converged} at θo = {t:.4}°, φo = {p:.2}°)",
+                        m.undecided.len(),
+                        u.max_channel(),
+                        u.error_estimate,
+                        u.theta_o.to_degrees(),
+                        u.phi_o.to_degrees()
+                    )
+                } else {
+                    format!(
+                        "cannot show ρ ≤ 1: max albedo {max:.10} ± {error:.1e}{converged} at θo = {t:.4}°, φo = {p:.2}° reaches past 1 + {tol:.0e}"
+                    )
+                };
             CheckReport {
                 name: CheckName::EnergyConservation,
                 passed,
@@ -160,6 +188,7 @@ pub fn check(model: &dyn Brdf, config: &CheckConfig) -> CheckReport {
                     scan_gains: m.gains,
                     scan_undecided: m.undecided.iter().map(AlbedoPoint::from).collect(),
                     albedos_computed: m.albedos_computed,
+                    symmetry: Box::new(symmetry),
                     non_finite: None,
                 }),
             }

@@ -16,6 +16,7 @@ pub mod reciprocity;
 pub mod sample_weight;
 pub mod sampling;
 mod scan;
+pub mod symmetry;
 mod verdict;
 pub mod vndf_sampling;
 pub mod white_furnace;

@@ -328,6 +328,9 @@ pub enum GainRegion {
     /// A smooth bump (1 − (a/h)²)² of the angle a from `centre`, h = `half_angle`: the albedo
     /// rises above 1 only in a cone narrower than h, and falls smoothly to the model's.
     Bump { centre: DVec3, half_angle: f64 },
+    /// The cone about `centre` and its three images by the mirrors x → −x and y → −y: a gain
+    /// that keeps a mirror-symmetric model mirror symmetric.
+    MirroredCones { centre: DVec3, half_angle: f64 },
 }
 
 impl GainRegion {
@@ -344,6 +347,10 @@ impl GainRegion {
             GainRegion::Band { theta, half_width } => {
                 let inside = (wo.z.clamp(-1.0, 1.0).acos() - theta).abs() < half_width;
                 if inside { 1.0 } else { 0.0 }
+            }
+            GainRegion::MirroredCones { centre, half_angle } => {
+                let fold = |w: DVec3| DVec3::new(w.x.abs(), w.y.abs(), w.z);
+                GainRegion::Cone { centre: fold(centre), half_angle }.weight(fold(wo))
             }
             GainRegion::Bump { centre, half_angle } => {
                 let a = wo.dot(centre).clamp(-1.0, 1.0).acos() / half_angle;
@@ -400,6 +407,45 @@ impl Brdf for ConeGain {
     }
     fn is_isotropic(&self) -> bool {
         self.inner.is_isotropic() && matches!(self.region, GainRegion::Band { .. })
+    }
+    fn is_mirror_symmetric(&self) -> bool {
+        self.inner.is_mirror_symmetric()
+            && matches!(self.region, GainRegion::Band { .. } | GainRegion::MirroredCones { .. })
+    }
+}
+
+/// A model that declares the symmetries it is given, true or not (as a user's type may):
+/// everything else is the inner model's.
+pub struct DeclaresSymmetry {
+    /// The model.
+    pub inner: Box<dyn Brdf>,
+    /// What [`Brdf::is_isotropic`] says.
+    pub isotropic: bool,
+    /// What [`Brdf::is_mirror_symmetric`] says.
+    pub mirror: bool,
+}
+
+impl Brdf for DeclaresSymmetry {
+    fn name(&self) -> String {
+        format!("{} (isotropic: {}, mirror: {})", self.inner.name(), self.isotropic, self.mirror)
+    }
+    fn eval(&self, wi: DVec3, wo: DVec3) -> Rgb {
+        self.inner.eval(wi, wo)
+    }
+    fn sample(&self, wo: DVec3, u: DVec2) -> Option<BrdfSample> {
+        self.inner.sample(wo, u)
+    }
+    fn pdf(&self, wi: DVec3, wo: DVec3) -> f64 {
+        self.inner.pdf(wi, wo)
+    }
+    fn lobe(&self, wo: DVec3) -> Option<LobeHint> {
+        self.inner.lobe(wo)
+    }
+    fn is_isotropic(&self) -> bool {
+        self.isotropic
+    }
+    fn is_mirror_symmetric(&self) -> bool {
+        self.mirror
     }
 }
 
