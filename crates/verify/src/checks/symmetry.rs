@@ -16,7 +16,7 @@
 //!
 //! What it cannot see: an asymmetry confined, at every scan direction, to incident
 //! directions between those points (a lobe narrower than the Fibonacci set's spacing, about
-//! 13°, that the model does not declare).
+//! 18°, away from the lobe the model declares).
 
 use brdf::batch::{Directions, RgbBatch};
 use brdf::{Brdf, Rgb};
@@ -32,9 +32,10 @@ use crate::directions::hemisphere_set;
 use crate::report::{NonFiniteValue, Pair};
 use crate::tolerance::{Scale, Tolerances};
 
-/// Incident directions of the Fibonacci set per outgoing direction (with the rings about the
-/// lobe): 4289 × 128 pairs cost 0.1 CPU s on the scalar Oren–Nayar.
-pub const INCIDENT: usize = 128;
+/// Incident directions of the Fibonacci set per outgoing direction, with the 61 of the rings
+/// about the lobe: 4289 × 125 pairs, 0.05–0.1 CPU s on the scalar Oren–Nayar and on a
+/// table (128: twice that, for the isotropic models' claim a tenth of their `verify`).
+pub const INCIDENT: usize = 64;
 
 /// The figures of the check of a declared symmetry.
 #[derive(Clone, Debug, PartialEq, Serialize)]
