@@ -58,6 +58,13 @@ fn models() -> Vec<Case> {
             None,
         ),
         (brdf::spec::load_model("Ward(alpha: (0.1, 0.3), variant: Duer)").unwrap(), None),
+        // A lobe of exponents up to 1000 with a kink at θi = θo (its max(cos θi, cos θo)), which
+        // no panel of the engine follows: its integrals do not converge.
+        (
+            brdf::spec::load_model("AshikhminShirley(nu: 100, nv: 1000, rs: 0.05, rd: 0.5)")
+                .unwrap(),
+            None,
+        ),
         (brdf::spec::load_model(table).unwrap(), None),
         // A jump across every panel: the albedo is exactly 1 for every wo.
         (Box::new(broken_models::SteppedLambertian), Some([1.0; 3])),

@@ -23,6 +23,13 @@
 //!   the primary's estimate is not at least ten times inside the target, or some panel spent
 //!   its bisections. A model-hinted primary that is comfortably converged has nothing the
 //!   second rule would add to the verdict (measured in `docs/performance.md`).
+//! - **Inner errors.** Where some inner (φ) integral missed its target — a kink no panel
+//!   follows, a spent budget — a pass's estimate is the outer rule's plus the inner rules' own
+//!   estimates integrated over the outer variable: the outer rule alone sees only how smooth
+//!   the inner values are, not how wrong. Without it, Ashikhmin–Shirley (100, 1000), whose
+//!   kink at θi = θo crosses the inner panels, reported 0.43261954983 ± 9.8e-11 at θo = 60°
+//!   where its error is 4.6e-10 (the finest cells and `scipy`'s nested `quad` agree on
+//!   0.4326195502937), and ± 4e-13 without the cross-check, 766 times short.
 //!
 //! ```
 //! use verify::integrate::{integrate, Domain, IntegrationConfig};
@@ -171,7 +178,8 @@ impl IntegrationConfig {
 pub struct Integral {
     /// The value (from the primary rule).
     pub value: f64,
-    /// The larger of the primary rule's own estimate and the difference from the cross-check.
+    /// The larger of the primary rule's own estimate (with its inner integrals' estimates
+    /// where one of them missed its target) and the difference from the cross-check.
     pub error_estimate: f64,
     /// The value given by the cross-check rule, when it ran.
     pub cross_check: Option<f64>,
@@ -401,6 +409,8 @@ fn coarse_panels<F: Fn(DVec3) -> f64 + ?Sized>(
 #[derive(Clone, Copy, Debug, Default)]
 struct Pass {
     value: f64,
+    /// The outer rule's estimate, plus ∫ of the inner ones where an inner integral missed its
+    /// target.
     error: f64,
     evaluations: u64,
     exhausted: bool,
@@ -435,9 +445,13 @@ fn nested<F: Fn(DVec3) -> f64 + Sync + ?Sized>(
         let trap = Trap::new(g);
         let stop = || trap.evaluations() > panel_budget;
         let inner_exhausted = std::cell::Cell::new(false);
+        // The inner integrals' own error estimates at each outer point (the outer variable t
+        // and the estimate times the outer integrand's factors), for the error of a pass in
+        // which some inner integral missed its target.
+        let inner_errors = std::cell::RefCell::new(Vec::new());
         let outer = |alpha: f64| {
             let (sa, ca) = inside(alpha, p.a0, p.a1).sin_cos();
-            let Some(pb) = frame.phi_breaks(p.region, ca, sa) else { return 0.0 };
+            let Some(pb) = frame.phi_breaks(p.region, ca, sa) else { return (0.0, 0.0) };
             let at = |phi: f64| trap.eval(frame.direction(ca, sa, phi));
             let tol = (0.05 * rel * inner_magnitude(at, &pb)).max(inner_floor);
             let inner = if split_support {
@@ -464,7 +478,7 @@ fn nested<F: Fn(DVec3) -> f64 + Sync + ?Sized>(
             if inner.exhausted {
                 inner_exhausted.set(true);
             }
-            sa * inner.value
+            (sa * inner.value, sa * inner.error)
         };
         let tol = (0.5 * rel * p.magnitude).max(0.5 * target * (p.a1 - p.a0) / total_alpha);
         // α = a0 + (a1 − a0)·s(t) with the smoothstep s(t) = t²(3 − 2t): where the horizon arc
@@ -473,15 +487,22 @@ fn nested<F: Fn(DVec3) -> f64 + Sync + ?Sized>(
         let len = p.a1 - p.a0;
         let mapped = |t: f64| {
             let (s, ds) = (t * t * (3.0 - 2.0 * t), 6.0 * t * (1.0 - t));
-            outer(p.a0 + len * s) * len * ds
+            let (value, error) = outer(p.a0 + len * s);
+            inner_errors.borrow_mut().push((inside(t, 0.0, 1.0), error * len * ds));
+            value * len * ds
         };
         let r = integrate_line_until(&mapped, 0.0, 1.0, tol, rule, config.max_depth, &stop);
         if let Some(bad) = trap.tripped() {
             return Err(bad);
         }
+        // Where an inner integral missed its target, the outer rule's estimate does not see
+        // that error: it is added, as ∫ of the inner estimates over t (each interval between
+        // the points the outer rule took weighted by the larger of its ends).
+        let inner_error =
+            if inner_exhausted.get() { upper_sum(&mut inner_errors.borrow_mut()) } else { 0.0 };
         Ok(Pass {
             value: r.value,
-            error: r.error,
+            error: r.error + inner_error,
             evaluations: trap.evaluations(),
             exhausted: r.exhausted || inner_exhausted.get(),
         })
@@ -500,6 +521,19 @@ fn nested<F: Fn(DVec3) -> f64 + Sync + ?Sized>(
         pass.exhausted |= r.exhausted;
     }
     Ok(pass)
+}
+
+/// ∫₀¹ e(t) dt from samples (t, e) of a non-negative e, each interval between neighbouring
+/// samples (and the ends 0 and 1) weighted by the larger of the values at its ends.
+fn upper_sum(samples: &mut [(f64, f64)]) -> f64 {
+    samples.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut sum = 0.0;
+    let mut prev = (0.0, samples.first().map_or(0.0, |s| s.1.abs()));
+    for &(t, e) in samples.iter() {
+        sum += (t - prev.0) * e.abs().max(prev.1);
+        prev = (t, e.abs());
+    }
+    sum + (1.0 - prev.0) * prev.1
 }
 
 #[cfg(test)]
