@@ -57,6 +57,9 @@ fn models() -> Vec<Case> {
                 .unwrap(),
             None,
         ),
+        // f cos θi does not vanish at the horizon: where wo grazes, a layer about the point of
+        // the horizon nearest the lobe axis far narrower than the lobe (see
+        // `verify::integrate::cells`).
         (brdf::spec::load_model("Ward(alpha: (0.1, 0.3), variant: Duer)").unwrap(), None),
         // A lobe of exponents up to 1000 with a kink at θi = θo (its max(cos θi, cos θo)), which
         // no panel of the engine follows: its integrals do not converge.
@@ -91,8 +94,10 @@ fn largest_error(a: &Albedo, truth: &[f64; 3]) -> f64 {
 fn error_estimates_bound_the_true_errors() {
     let mut checked = (0, 0);
     for (m, exact) in models() {
-        for theta in [0f64, 60.0, 89.9] {
-            let (t, p) = (theta.to_radians(), 0.4);
+        // Two azimuths: on Ward Dür at θo = 89.9° the horizon layer is narrowest across
+        // φo = 1.3 (αx = 0.1 across the plane of incidence), where the cells missed it.
+        for (theta, p) in [0f64, 60.0, 89.9].into_iter().flat_map(|t| [(t, 0.4), (t, 1.3)]) {
+            let t = theta.to_radians();
             // The true value and how well it is known: the closed form, or the fine cell rules
             // confirmed by the engine (two methods agreeing within their error estimates).
             let (truth, slack) = match exact {
@@ -103,7 +108,7 @@ fn error_estimates_bound_the_true_errors() {
                     let d = largest_error(&engine, &fine.channels);
                     assert!(
                         d <= fine.error_estimate + engine.error_estimate,
-                        "{} θo = {theta}: the two references disagree: {fine:?} vs {engine:?}",
+                        "{} θo = {theta}, φo = {p}: the two references disagree: {fine:?} vs {engine:?}",
                         m.name()
                     );
                     (fine.channels, fine.error_estimate)
@@ -127,25 +132,30 @@ fn error_estimates_bound_the_true_errors() {
                 let e = largest_error(&a, &truth);
                 assert!(
                     e <= a.error_estimate + slack,
-                    "{} θo = {theta}, engine {cfg:?}: error {e:e} > estimate {:e} ({a:?})",
+                    "{} θo = {theta}, φo = {p}, engine {cfg:?}: error {e:e} > estimate {:e} ({a:?})",
                     m.name(),
                     a.error_estimate
                 );
                 checked.0 += usize::from(!a.converged);
             }
-            // The search's cell rules, as the scan and the settling use them.
+            // The search's cell rules, as the scan, the settling and the local search use them,
+            // and the scan's at a tenth and at twice its budget.
             let small = Effort { max_evaluations: 2_000, ..Effort::SCAN };
+            let large = Effort { max_evaluations: 40_000, ..Effort::SCAN };
             for (effort, ceiling) in [
                 (Effort::SCAN, f64::INFINITY),
                 (Effort::SCAN, 1.0 + 1e-6),
                 (small, f64::INFINITY),
+                (large, f64::INFINITY),
                 (Effort::SETTLE, 1.0 + 1e-6),
+                (Effort::SETTLE, f64::INFINITY),
+                (Effort::LOCATE, f64::INFINITY),
             ] {
                 let a = albedo_estimate(m.as_ref(), t, p, &effort, ceiling).unwrap();
                 let e = largest_error(&a, &truth);
                 assert!(
                     e <= a.error_estimate + slack,
-                    "{} θo = {theta}, cells {effort:?} below {ceiling}: error {e:e} > estimate {:e}",
+                    "{} θo = {theta}, φo = {p}, cells {effort:?} below {ceiling}: error {e:e} > estimate {:e}",
                     m.name(),
                     a.error_estimate
                 );

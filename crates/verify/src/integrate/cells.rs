@@ -18,6 +18,11 @@
 //!   the azimuth), `dφ/dt = r / n(t)²`;
 //! - on a model's [`IncidentGrid`], its (θ, φ) cells with `dω = sin θ dθ dφ`.
 //!
+//! Where wo grazes (the horizon kink α_h = π/2 − θa inside the lobe's width), the lobe panel
+//! that begins at α_h is cut into panels graded towards it, each an eighth of the next, down
+//! to α_h · width² / 64: an integrand that does not vanish at the horizon has a layer there
+//! that the rules on the whole panel both miss (`grade_above_horizon`).
+//!
 //! Every cell is integrated by an `n`-point tensor rule (the value) and an `m`-point one (the
 //! check, `m < n`). Globally adaptive: while Σ|Iₙ − Iₘ| over the cells exceeds the target, the
 //! cell where the two rules differ most is split in four (down to `depth` levels, until the
@@ -35,7 +40,7 @@ use brdf::batch::{Directions, RgbBatch};
 use brdf::simd::trig::sin_cos_turns;
 use brdf::simd::{LANES, V3, f64x4, load, store};
 use brdf::{Elongation, IncidentGrid};
-use std::f64::consts::PI;
+use std::f64::consts::{FRAC_PI_2, PI};
 
 use glam::DVec3;
 
@@ -92,7 +97,10 @@ impl Cells {
         sectors: usize,
     ) -> Cells {
         let frame = LobeFrame::new(axis);
-        let breaks = frame.alpha_breaks(Region::Upper, width);
+        let mut breaks = frame.alpha_breaks(Region::Upper, width);
+        if let Some(w) = width {
+            grade_above_horizon(&frame, &mut breaks, w);
+        }
         let sectors = sectors.max(2).next_multiple_of(2);
         let warp = elongation.and_then(|e| AzimuthWarp::new(&frame, e));
         Cells::Lobe { frame, breaks, sectors, warp }
@@ -241,6 +249,56 @@ impl Cells {
             store(&mut points.z, i, w.z);
         }
     }
+}
+
+/// How many times narrower each graded panel above the horizon kink is than the one above
+/// it (see [`grade_above_horizon`]): 8 rather than 4 halves the panels added (5 rather than 8
+/// at θo = 89.9° on Ward (0.1, 0.3)) for the same errors on the grid of
+/// `tests/albedo_errors.rs`.
+const GRADING: f64 = 8.0;
+
+/// The grading stops at panels of length α_h · width² times this.
+const GRADED_FLOOR: f64 = 1.0 / 64.0;
+
+/// Cuts the panel that begins at the horizon kink α_h = |π/2 − θa| (where the horizon first
+/// touches the circles about the axis) into panels [α_h + x/8, α_h + x], x from the panel's
+/// length down by eighths to α_h · width² / 64 (the narrowest panel, [α_h, α_h + x], at most
+/// eight times that), when α_h is inside the lobe (less than `width`): wo grazes.
+///
+/// An integrand that does not vanish at the horizon (Ward Dür: f cos θi = ρs e^(−E) /
+/// (4π αx αy cos θo), E = (Hx²/αx² + Hy²/αy²) / Hz² with Hz = cos θi + cos θo) is, along the
+/// horizon, a spike about the point nearest the axis of width δ ≈ α cos θo (E ≈ δ² / (α²
+/// cos² θo) there), which the circle at α_h + ε meets where δ² ≈ 2 α_h ε: the arc ends of
+/// the panel above α_h cross it for ε below ≈ α_h α² / 2, a layer 10⁻⁵ deep at θo = 89.9°
+/// against a panel 0.42 long. Neither order of the rules put a point in it: on Ward Dür (0.1,
+/// 0.3) at θo = 89.9°, φo = 1.3 the finest cells (1e-13, 20M evaluations) came out 2.3e-6 low
+/// with an error bound of 4e-12 and the settling's 30 times its bound off (at φo = 0.8 the
+/// settling's 820 and the local search's 14 times). With the graded panels the layer is about
+/// as deep as the narrowest panel or inside it, whose smoothstep crowds its points at α_h:
+/// α_h α² / 2 is within a factor 4 of that panel's length for α ≥ width / 4 (Ward's width is
+/// √2 times its larger α; on Ward (0.1, 0.3) at θo = 89.9°, φo = 1.3 the layer is 0.7 times
+/// the narrowest panel). Measured, not proven, on the models and directions of
+/// `tests/albedo_errors.rs`.
+fn grade_above_horizon(frame: &LobeFrame, breaks: &mut Vec<f64>, width: f64) {
+    // As `LobeFrame::alpha_breaks` computes it, so that it is one of the breaks.
+    let kink = (FRAC_PI_2 - frame.axis.z.clamp(-1.0, 1.0).acos()).abs();
+    if !(kink > 0.0 && kink < width) {
+        return;
+    }
+    let Some(i) = breaks.iter().position(|&b| b > kink) else { return };
+    if i == 0 || (breaks[i - 1] - kink).abs() > 1e-15 {
+        return;
+    }
+    let (from, to) = (breaks[i - 1], breaks[i]);
+    let floor = kink * width * width * GRADED_FLOOR;
+    let mut graded = Vec::new();
+    let mut x = (to - from) / GRADING;
+    while x > floor {
+        graded.push(from + x);
+        x /= GRADING;
+    }
+    graded.reverse();
+    breaks.splice(i..i, graded);
 }
 
 /// What [`Cells::directions`] needs of each point: its row's cos and sin of α (or θ) and warp
@@ -619,7 +677,13 @@ struct Pending {
 /// rules is the error of the smaller one where both converge, but where a cell holds a jump
 /// or a feature neither resolves, both can be wrong together: measured against a second
 /// method on the test models (`tests/albedo_errors.rs`), the true error reached 5.4 times the
-/// difference (a step across a cell), hence 10.
+/// difference (a step across a cell), hence 10. On that test's grid as it now stands (θo = 0°,
+/// 60°, 89.9° at φo = 0.4 and 1.3; the scan's effort at 2k, 20k and 40k evaluations, the
+/// settling's and the local search's) it reaches 0.72 times (GGX (0.1, 0.4) at θo = 89.9°,
+/// φo = 1.3, the settling), the step 0.005 times. A feature no point of either rule falls in
+/// is not covered by any factor: before the panels graded above the horizon
+/// (`grade_above_horizon`), Ward Dür at θo = 89.9°, φo = 0.8 was off by 8,200 times the
+/// difference.
 pub(crate) const SAFETY: f64 = 10.0;
 
 impl Pending {
