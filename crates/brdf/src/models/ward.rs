@@ -12,7 +12,7 @@ use crate::error::{BrdfError, check_colour};
 use crate::geometry::reflect_about_normal;
 use crate::simd::trig::sin_cos_turns;
 use crate::simd::{Real, V3};
-use crate::{Brdf, LobeHint, Rgb};
+use crate::{Brdf, Elongation, LobeHint, Rgb};
 
 /// The normalization of Ward's specular lobe.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -224,6 +224,9 @@ impl Ward {
     }
 }
 
+/// The ratio of the roughnesses from which the lobe hint declares its elongation.
+const ELONGATED: f64 = 3.5;
+
 /// Lobe densities below this are taken as 0, value and density together (see
 /// `Ward::lobe_and_pdf`): far above the subnormal range, far below any density a test resolves.
 const NEGLIGIBLE_DENSITY: f64 = 1e-280;
@@ -249,11 +252,19 @@ impl Brdf for Ward {
         }
         // e^(−tan²θh/α²) falls to e^(−1/2) at tan θh = α/√2, and wi moves twice as far as h.
         let width = (std::f64::consts::SQRT_2 * self.ax.max(self.ay)).min(FRAC_PI_2);
-        // No `Elongation` (the slopes' widths α/√2 per axis would give it): with it, the
-        // max-albedo search of Ward (0.1, 0.3) spent 11 % fewer evaluations but 15–22 % more
-        // CPU time (a cheap model pays the warped cells' cost per point; measured against
-        // main, `brdfkit verify`, the scan's check rule then at 5 points).
-        Some(LobeHint::round(reflect_about_normal(wo), width))
+        // The slopes' widths α/√2 per axis (the half-vector density is Beckmann's) give the
+        // elongation, declared from ELONGATED on. Without it, the integration engine's inner
+        // panels did not end on the long axis of a 10:1 lobe, and both its rules missed the
+        // peaks there together: Ward Dür (0.02, 0.2) at θo = 60°, φo = 2.5 came out
+        // 0.9619619013743 ± 5.4e-13, "converged", 4.6e-11 from the finest cells and scipy (and
+        // 7e-6 off at 1e-10). Below it a cheap model pays more for the warped cells than they
+        // save: with it, Ward (0.1, 0.3)'s energy check took 1.19–1.44 CPU s against 0.55–0.74.
+        let k = std::f64::consts::FRAC_1_SQRT_2;
+        let (long, short) = (self.ax.max(self.ay), self.ax.min(self.ay));
+        let elongation = (long >= ELONGATED * short)
+            .then(|| Elongation::of_slopes(wo, k * self.ax, k * self.ay))
+            .flatten();
+        Some(LobeHint { axis: reflect_about_normal(wo), width, elongation })
     }
 
     fn is_isotropic(&self) -> bool {
