@@ -206,3 +206,32 @@ fn ashikhmin_shirley_albedos_agree_with_the_mean_sample_weight() {
         }
     }
 }
+
+/// Lobes ten times longer than wide (Ward Dür and Beckmann, α = (0.02, 0.2)): on every circle
+/// about the lobe's axis the integrand peaks where the circle crosses the long axis, and the
+/// engine's inner panels end there (from the lobe's `Elongation`). Before, both of its rules
+/// missed those peaks together: Ward came out 0.9619619013743 ± 5.4e-13, converged, 84 times
+/// its estimate from the finest cells (which scipy's nested `quad` confirmed), and at the
+/// verifier's 1e-10 both models were 5e-6–4e-5 off, not converged.
+#[test]
+fn elongated_lobes_are_integrated_to_their_estimates() {
+    for spec in [
+        "Ward(alpha: (0.02, 0.2), variant: Duer)",
+        "Microfacet(distribution: Beckmann, alpha: (0.02, 0.2))",
+    ] {
+        let m = brdf::spec::load_model(spec).unwrap();
+        for (theta, phi) in [(60f64, 2.5), (30.0, 1.0)] {
+            let t = theta.to_radians();
+            let fine = albedo_estimate(m.as_ref(), t, phi, &FINE, f64::INFINITY).unwrap();
+            for tol in [1e-10, 1e-11] {
+                let cfg = IntegrationConfig::default().with_rel_tol(tol);
+                let a = albedo(m.as_ref(), t, phi, &cfg).unwrap();
+                let e = largest_error(&a, &fine.channels);
+                assert!(
+                    a.converged && e <= a.error_estimate + fine.error_estimate,
+                    "{spec} θo = {theta}, φo = {phi}, tolerance {tol:e}: error {e:e} against {a:?}"
+                );
+            }
+        }
+    }
+}

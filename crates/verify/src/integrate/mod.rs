@@ -8,8 +8,10 @@
 //! - **Kinks and peaks.** Nested (θ, φ) integration without splitting stalls at 1e-6, and a
 //!   narrow peak inside a panel silently returns ~0. The engine integrates in the lobe's own
 //!   frame ([`LobeHint`] from [`brdf::Brdf::lobe`], or found by a scan when the integrand gives
-//!   none), ends its inner panels exactly at the horizon and breaks its outer panels at the
-//!   horizon kinks and at geometric multiples of the lobe width (see the `sphere` module).
+//!   none), ends its inner panels exactly at the horizon — and, for an elongated lobe
+//!   ([`brdf::Elongation`]), on its long axis, where every circle about the axis crosses the
+//!   lobe's ridge — and breaks its outer panels at the horizon kinks and at geometric
+//!   multiples of the lobe width (see the `sphere` module).
 //! - **Evaluation cap.** A panel whose rule misses its target is bisected.
 //! - **Absolute tolerance only.** A coarse pre-pass estimates ∫|g|, and the targets are that
 //!   times the relative tolerance; a second pass runs when the estimate was off.
@@ -235,6 +237,16 @@ where
     };
     let frame = LobeFrame::new(hint.map_or(DVec3::Z, |h| h.axis));
     let width = hint.map(|h| h.width);
+    // An elongated lobe peaks along its long axis on every circle about its axis: the inner
+    // panels end there, both ways.
+    let peaks: Vec<f64> = hint
+        .and_then(|h| h.elongation)
+        .map(|e| {
+            let (s, t, _) = frame.basis();
+            let psi = e.direction.dot(t).atan2(e.direction.dot(s));
+            vec![psi, psi + std::f64::consts::PI]
+        })
+        .unwrap_or_default();
     let regions: &[Region] = match domain {
         Domain::Sphere => &[Region::Upper, Region::Lower],
         Domain::UpperHemisphere => &[Region::Upper],
@@ -243,17 +255,18 @@ where
     let plan: Vec<(Region, Vec<f64>)> =
         regions.iter().map(|&r| (r, frame.alpha_breaks(r, width))).collect();
 
-    let (panels, n) = coarse_panels(g, &frame, &plan)?;
+    let (panels, n) = coarse_panels(g, &frame, &peaks, &plan)?;
     evaluations += n;
     let magnitude: f64 = panels.iter().map(|p| p.magnitude).sum();
     let mut target = (config.rel_tol * magnitude).max(config.abs_tol);
-    let mut primary = nested(g, &frame, &panels, target, config.rule, split_support, config)?;
+    let mut primary =
+        nested(g, &frame, &peaks, &panels, target, config.rule, split_support, config)?;
     evaluations += primary.evaluations;
     let wanted = (config.rel_tol * primary.value.abs()).max(config.abs_tol);
     if target > 2.0 * wanted {
         // The coarse pass overestimated the integral: redo with the right target.
         target = wanted;
-        primary = nested(g, &frame, &panels, target, config.rule, split_support, config)?;
+        primary = nested(g, &frame, &peaks, &panels, target, config.rule, split_support, config)?;
         evaluations += primary.evaluations;
     }
     let mut error = primary.error;
@@ -267,7 +280,8 @@ where
         }
     };
     let cross_check = if run_cross_check {
-        let other = nested(g, &frame, &panels, target, config.rule.other(), split_support, config)?;
+        let other =
+            nested(g, &frame, &peaks, &panels, target, config.rule.other(), split_support, config)?;
         evaluations += other.evaluations;
         error = error.max((other.value - primary.value).abs());
         Some(other.value)
@@ -353,7 +367,7 @@ const GAUSS3: [(f64, f64); 3] =
 
 /// A coarse estimate of ∫|g| over the φ panels `pb` at one α (3 Gauss points per panel).
 #[inline]
-fn inner_magnitude(eval: impl Fn(f64) -> f64, pb: &[f64; 3]) -> f64 {
+fn inner_magnitude(eval: impl Fn(f64) -> f64, pb: &[f64]) -> f64 {
     let mut sum = 0.0;
     for p in pb.windows(2) {
         let (pc, ph) = (0.5 * (p[0] + p[1]), 0.5 * (p[1] - p[0]));
@@ -381,6 +395,7 @@ struct OuterPanel {
 fn coarse_panels<F: Fn(DVec3) -> f64 + ?Sized>(
     g: &F,
     frame: &LobeFrame,
+    peaks: &[f64],
     plan: &[(Region, Vec<f64>)],
 ) -> Result<(Vec<OuterPanel>, u64), NonFinite> {
     let trap = Trap::new(g);
@@ -391,8 +406,11 @@ fn coarse_panels<F: Fn(DVec3) -> f64 + ?Sized>(
             let mut sum = 0.0;
             for (x, wx) in GAUSS3 {
                 let (sa, ca) = (c + h * x).sin_cos();
-                if let Some(pb) = frame.phi_breaks(*region, ca, sa) {
-                    let m = inner_magnitude(|phi| trap.eval(frame.direction(ca, sa, phi)), &pb);
+                if let Some(pb) = frame.phi_breaks_at(*region, ca, sa, peaks) {
+                    let m = inner_magnitude(
+                        |phi| trap.eval(frame.direction(ca, sa, phi)),
+                        pb.as_slice(),
+                    );
                     sum += wx * h * sa * m;
                 }
             }
@@ -423,9 +441,11 @@ struct Pass {
 /// each inner integral gets rel_tol/20 times a coarse estimate of its own ∫|g|, with a floor
 /// of the same kind. Errors relative to each piece's own magnitude keep the targets reachable in
 /// floating point where the lobe is tall, and loose where it is negligible.
+#[allow(clippy::too_many_arguments)]
 fn nested<F: Fn(DVec3) -> f64 + Sync + ?Sized>(
     g: &F,
     frame: &LobeFrame,
+    peaks: &[f64],
     panels: &[OuterPanel],
     target: f64,
     rule: Rule,
@@ -451,11 +471,14 @@ fn nested<F: Fn(DVec3) -> f64 + Sync + ?Sized>(
         let inner_errors = std::cell::RefCell::new(Vec::new());
         let outer = |alpha: f64| {
             let (sa, ca) = inside(alpha, p.a0, p.a1).sin_cos();
-            let Some(pb) = frame.phi_breaks(p.region, ca, sa) else { return (0.0, 0.0) };
+            let Some(pb) = frame.phi_breaks_at(p.region, ca, sa, peaks) else {
+                return (0.0, 0.0);
+            };
+            let pb = pb.as_slice();
             let at = |phi: f64| trap.eval(frame.direction(ca, sa, phi));
-            let tol = (0.05 * rel * inner_magnitude(at, &pb)).max(inner_floor);
+            let tol = (0.05 * rel * inner_magnitude(at, pb)).max(inner_floor);
             let inner = if split_support {
-                let arc = pb[2] - pb[0];
+                let arc = pb[pb.len() - 1] - pb[0];
                 let mut sum = LineEstimate::default();
                 for w in pb.windows(2) {
                     for (a, b) in support_panels(&at, w[0], w[1], SUPPORT_PROBES) {
@@ -473,7 +496,7 @@ fn nested<F: Fn(DVec3) -> f64 + Sync + ?Sized>(
                 }
                 sum
             } else {
-                integrate_panels_until(&at, &pb, tol, rule, config.max_depth, &stop)
+                integrate_panels_until(&at, pb, tol, rule, config.max_depth, &stop)
             };
             if inner.exhausted {
                 inner_exhausted.set(true);

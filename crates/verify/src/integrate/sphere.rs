@@ -35,6 +35,29 @@ pub(crate) struct LobeFrame {
     sin_ta: f64,
 }
 
+/// The most peak azimuths pairs [`LobeFrame::phi_breaks_at`] adds (an elongated lobe has one,
+/// its long axis both ways).
+const MAX_PEAKS: usize = 2;
+
+/// The inner panels' ends at one α, in increasing order.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct PhiBreaks {
+    at: [f64; 3 + 2 * MAX_PEAKS],
+    len: usize,
+}
+
+impl PhiBreaks {
+    fn push(&mut self, x: f64) {
+        self.at[self.len] = x;
+        self.len += 1;
+    }
+
+    /// The ends.
+    pub(crate) fn as_slice(&self) -> &[f64] {
+        &self.at[..self.len]
+    }
+}
+
 /// The longest outer panel: longer ones are cut into equal parts.
 const MAX_ALPHA_PANEL: f64 = PI / 8.0;
 
@@ -114,6 +137,35 @@ impl LobeFrame {
             Region::Upper => Some([-phi_star, 0.0, phi_star]),
             Region::Lower => Some([phi_star, PI, 2.0 * PI - phi_star]),
         }
+    }
+
+    /// [`LobeFrame::phi_breaks`] with the azimuths `peaks` (φ of this frame, taken modulo 2π)
+    /// added where they fall inside the arc: the inner panels of an elongated lobe then end on
+    /// its long axis, where the integrand peaks on every circle about the axis (a peak inside a
+    /// panel that no node of a rule falls near is missed by both rules together).
+    pub(crate) fn phi_breaks_at(
+        &self,
+        region: Region,
+        cos_a: f64,
+        sin_a: f64,
+        peaks: &[f64],
+    ) -> Option<PhiBreaks> {
+        let [lo, mid, hi] = self.phi_breaks(region, cos_a, sin_a)?;
+        let mut b = PhiBreaks { at: [0.0; 3 + 2 * MAX_PEAKS], len: 0 };
+        for x in [lo, mid, hi] {
+            b.push(x);
+        }
+        for &p in peaks.iter().take(2 * MAX_PEAKS) {
+            for k in [-1.0, 0.0, 1.0] {
+                let x = p + k * 2.0 * PI;
+                let clear = b.as_slice().iter().all(|&y| (x - y).abs() > 1e-9);
+                if x > lo && x < hi && clear && b.len < b.at.len() {
+                    b.push(x);
+                }
+            }
+        }
+        b.at[..b.len].sort_by(f64::total_cmp);
+        Some(b)
     }
 
     /// The outer panels over α for a region: its range, the kinks where the horizon arc appears
