@@ -2,7 +2,8 @@
 //! written as a user would (no lobe hint: `tests/user_models/`), each next to its built-in
 //! counterpart, in the same run — and next to the built-in model with its hints hidden
 //! (`HintsHidden`: its own vectorised code and declared symmetries, no `lobe` and no grids), which separates what
-//! finding the lobe costs from what the user's scalar code costs.
+//! finding the lobe costs from what the user's scalar code costs; and the anisotropic user GGX
+//! once more, declaring its mirror symmetry (`DeclaresMirror`).
 //!
 //! `cargo run --release -p verify --example verify_timings`
 
@@ -86,6 +87,31 @@ impl Brdf for HintsHidden {
     }
 }
 
+/// A user's model that declares its mirror symmetry (one line a user can add; `verify` checks
+/// it), everything else forwarded.
+struct DeclaresMirror(Box<dyn Brdf>);
+
+impl Brdf for DeclaresMirror {
+    fn name(&self) -> String {
+        format!("{}, mirror symmetric", self.0.name())
+    }
+    fn eval(&self, wi: DVec3, wo: DVec3) -> Rgb {
+        self.0.eval(wi, wo)
+    }
+    fn sample(&self, wo: DVec3, u: DVec2) -> Option<BrdfSample> {
+        self.0.sample(wo, u)
+    }
+    fn pdf(&self, wi: DVec3, wo: DVec3) -> f64 {
+        self.0.pdf(wi, wo)
+    }
+    fn is_isotropic(&self) -> bool {
+        self.0.is_isotropic()
+    }
+    fn is_mirror_symmetric(&self) -> bool {
+        true
+    }
+}
+
 fn main() {
     let models: Vec<Box<dyn Brdf>> = vec![
         Box::new(Lambertian::new(Rgb::ONE).unwrap()),
@@ -104,6 +130,11 @@ fn main() {
         Box::new(ggx(Alpha::Anisotropic(0.1, 0.4))),
         Box::new(HintsHidden(Box::new(ggx(Alpha::Anisotropic(0.1, 0.4))))),
         Box::new(user_models::UserGgx { alpha_x: 0.1, alpha_y: 0.4, isotropic: false }),
+        Box::new(DeclaresMirror(Box::new(user_models::UserGgx {
+            alpha_x: 0.1,
+            alpha_y: 0.4,
+            isotropic: false,
+        }))),
     ];
     let config = CheckConfig::default();
     for m in &models {
