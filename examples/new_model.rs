@@ -74,7 +74,7 @@ fn main() {
 }
 
 // The whole property suite (positivity, reciprocity, finite values, sample/pdf/weight
-// consistency, pdf support, energy at random wo) for the model, in one line.
+// consistency, pdf support, energy at random wo, its declared symmetry) for the model, in one line.
 verify::brdf_property_tests!(blinn_phong, BlinnPhong { ks: 0.8, n: 40.0, cos_in_f: false });
 
 #[cfg(test)]

@@ -250,6 +250,41 @@ pub fn pdf_support(model: &dyn Brdf, c: &PropertyConfig) -> Result<(), String> {
     )
 }
 
+/// The symmetry the model declares holds at random pairs: f(T wi, T wo) = f(wi, wo) for a
+/// rotation about the normal by a random angle (a model that says it is isotropic) or for each
+/// of the mirrors x → −x, y → −y and both (one that says it is mirror symmetric);
+/// [`checks::symmetry::violation`], the predicate of the energy check's own test of the claim.
+pub fn declared_symmetry(model: &dyn Brdf, c: &PropertyConfig) -> Result<(), String> {
+    use glam::DMat3;
+    let scale = checks::model_scale(model);
+    let mut ts: Vec<DMat3> = Vec::new();
+    let isotropic = model.is_isotropic();
+    if model.is_mirror_symmetric() {
+        ts.extend(
+            [(-1.0, 1.0), (1.0, -1.0), (-1.0, -1.0)]
+                .map(|(x, y)| DMat3::from_diagonal(DVec3::new(x, y, 1.0))),
+        );
+    }
+    let s = (direction_pair(), 0.0..std::f64::consts::TAU);
+    report(
+        "declared_symmetry",
+        runner(c.cases).run(&s, |((wi, wo), angle)| {
+            let rotation = isotropic.then(|| DMat3::from_rotation_z(angle));
+            for m in ts.iter().copied().chain(rotation) {
+                let (a, b) = (model.eval(wi, wo), model.eval(m * wi, m * wo));
+                if let Some(why) = checks::symmetry::violation(a, b, &scale, &c.tolerances) {
+                    return Err(fail(format!(
+                        "{why} at {} against its image {}",
+                        pair_text(wi, wo),
+                        pair_text(m * wi, m * wo)
+                    )));
+                }
+            }
+            Ok(())
+        }),
+    )
+}
+
 /// The albedo at random outgoing directions, plus its error estimate, is at most
 /// 1 + tolerance (integration engine; [`checks::energy::violation`]).
 pub fn energy(model: &dyn Brdf, c: &PropertyConfig) -> Result<(), String> {
@@ -282,7 +317,8 @@ pub fn assert_property(result: Result<(), String>) {
 }
 
 /// Gives a model the whole property suite: a module `$name` of `#[test]`s — `positivity`,
-/// `reciprocity`, `finite_values`, `sample_consistency`, `pdf_support`, `energy`.
+/// `reciprocity`, `finite_values`, `sample_consistency`, `pdf_support`, `energy`,
+/// `declared_symmetry`.
 ///
 /// ```
 /// // In a test file or a `#[cfg(test)]` module; the generated module is itself
@@ -307,6 +343,7 @@ macro_rules! brdf_property_tests {
             $crate::brdf_property_tests!(@one $model, $config, sample_consistency);
             $crate::brdf_property_tests!(@one $model, $config, pdf_support);
             $crate::brdf_property_tests!(@one $model, $config, energy);
+            $crate::brdf_property_tests!(@one $model, $config, declared_symmetry);
         }
     };
     (@one $model:expr, $config:expr, $property:ident) => {
@@ -337,6 +374,47 @@ mod tests {
         )
         .unwrap()
     );
+
+    /// A Lambertian that says it is mirror symmetric and isotropic while it is brighter for
+    /// wo with x < 0: the claim fails, shrunk to a pair.
+    #[test]
+    fn a_false_symmetry_claim_fails_the_property() {
+        use brdf::{Brdf, BrdfSample};
+        use glam::{DVec2, DVec3};
+        struct Lopsided(bool, bool);
+        impl Brdf for Lopsided {
+            fn name(&self) -> String {
+                "lopsided".into()
+            }
+            fn eval(&self, wi: DVec3, wo: DVec3) -> Rgb {
+                let k = if wo.x < 0.0 { 0.9 } else { 0.5 };
+                if wi.z > 0.0 && wo.z > 0.0 {
+                    Rgb::splat(k / std::f64::consts::PI)
+                } else {
+                    Rgb::ZERO
+                }
+            }
+            fn sample(&self, wo: DVec3, u: DVec2) -> Option<BrdfSample> {
+                let wi = brdf::warp::sample_cosine_hemisphere(u);
+                BrdfSample::from_eval(wi, self.pdf(wi, wo), self.eval_cos(wi, wo))
+            }
+            fn pdf(&self, wi: DVec3, wo: DVec3) -> f64 {
+                if wo.z > 0.0 { brdf::warp::cosine_hemisphere_pdf(wi) } else { 0.0 }
+            }
+            fn is_isotropic(&self) -> bool {
+                self.0
+            }
+            fn is_mirror_symmetric(&self) -> bool {
+                self.1
+            }
+        }
+        let c = super::PropertyConfig::default();
+        for (iso, mirror) in [(true, false), (false, true)] {
+            let err = super::declared_symmetry(&Lopsided(iso, mirror), &c).unwrap_err();
+            assert!(err.contains("declared_symmetry") && err.contains("image"), "{err}");
+        }
+        assert!(super::declared_symmetry(&Lopsided(false, false), &c).is_ok());
+    }
 
     #[test]
     fn failures_shrink_to_a_minimal_pair() {
