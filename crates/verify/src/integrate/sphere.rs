@@ -35,8 +35,8 @@ pub(crate) struct LobeFrame {
     sin_ta: f64,
 }
 
-/// The most peak azimuths pairs [`LobeFrame::phi_breaks_at`] adds (an elongated lobe has one,
-/// its long axis both ways).
+/// How many pairs of peak azimuths [`LobeFrame::phi_breaks_at`] adds at most (an elongated
+/// lobe gives one pair: its long axis, both ways).
 const MAX_PEAKS: usize = 2;
 
 /// The inner panels' ends at one α, in increasing order.
