@@ -3,7 +3,7 @@
 //! counterpart, in the same run — and next to the built-in model with its hints hidden
 //! (`HintsHidden`: its own vectorised code and declared symmetries, no `lobe` and no grids), which separates what
 //! finding the lobe costs from what the user's scalar code costs; and the anisotropic user GGX
-//! once more, declaring its mirror symmetry (`DeclaresMirror`).
+//! once more, declaring its mirror symmetry (`HintsHidden::declaring_mirror`).
 //!
 //! `cargo run --release -p verify --example verify_timings`
 
@@ -45,12 +45,26 @@ fn ggx(alpha: Alpha) -> Microfacet {
 }
 
 /// A model with its hints hidden: every method forwarded but `lobe`, `incident_grid` and
-/// `pdf_grid`, which say nothing, as a user's model would.
-struct HintsHidden(Box<dyn Brdf>);
+/// `pdf_grid`, which say nothing, as a user's model would — and, with `mirror`, declaring its
+/// mirror symmetry (one method a user can add; `verify` checks it).
+struct HintsHidden(Box<dyn Brdf>, Option<bool>);
+
+impl HintsHidden {
+    fn of(m: impl Brdf + 'static) -> Self {
+        HintsHidden(Box::new(m), None)
+    }
+
+    fn declaring_mirror(m: impl Brdf + 'static) -> Self {
+        HintsHidden(Box::new(m), Some(true))
+    }
+}
 
 impl Brdf for HintsHidden {
     fn name(&self) -> String {
-        format!("{} (hints hidden)", self.0.name())
+        match self.1 {
+            None => format!("{} (hints hidden)", self.0.name()),
+            Some(_) => format!("{}, mirror symmetric", self.0.name()),
+        }
     }
     fn eval(&self, wi: DVec3, wo: DVec3) -> Rgb {
         self.0.eval(wi, wo)
@@ -65,7 +79,7 @@ impl Brdf for HintsHidden {
         self.0.is_isotropic()
     }
     fn is_mirror_symmetric(&self) -> bool {
-        self.0.is_mirror_symmetric()
+        self.1.unwrap_or_else(|| self.0.is_mirror_symmetric())
     }
     fn eval_cos(&self, wi: DVec3, wo: DVec3) -> Rgb {
         self.0.eval_cos(wi, wo)
@@ -87,54 +101,29 @@ impl Brdf for HintsHidden {
     }
 }
 
-/// A user's model that declares its mirror symmetry (one line a user can add; `verify` checks
-/// it), everything else forwarded.
-struct DeclaresMirror(Box<dyn Brdf>);
-
-impl Brdf for DeclaresMirror {
-    fn name(&self) -> String {
-        format!("{}, mirror symmetric", self.0.name())
-    }
-    fn eval(&self, wi: DVec3, wo: DVec3) -> Rgb {
-        self.0.eval(wi, wo)
-    }
-    fn sample(&self, wo: DVec3, u: DVec2) -> Option<BrdfSample> {
-        self.0.sample(wo, u)
-    }
-    fn pdf(&self, wi: DVec3, wo: DVec3) -> f64 {
-        self.0.pdf(wi, wo)
-    }
-    fn is_isotropic(&self) -> bool {
-        self.0.is_isotropic()
-    }
-    fn is_mirror_symmetric(&self) -> bool {
-        true
-    }
-}
-
 fn main() {
     let models: Vec<Box<dyn Brdf>> = vec![
         Box::new(Lambertian::new(Rgb::ONE).unwrap()),
         Box::new(Phong::new(100.0, Rgb::ONE, PhongNormalization::Energy).unwrap()),
         Box::new(Phong::new(1000.0, Rgb::ONE, PhongNormalization::Energy).unwrap()),
-        Box::new(HintsHidden(Box::new(
+        Box::new(HintsHidden::of(
             Phong::new(1000.0, Rgb::ONE, PhongNormalization::Energy).unwrap(),
-        ))),
+        )),
         Box::new(user_models::UserPhong { exponent: 1000.0 }),
         Box::new(ggx(Alpha::Isotropic(0.3))),
-        Box::new(HintsHidden(Box::new(ggx(Alpha::Isotropic(0.3))))),
+        Box::new(HintsHidden::of(ggx(Alpha::Isotropic(0.3)))),
         Box::new(user_models::UserGgx::isotropic(0.3)),
         Box::new(ggx(Alpha::Isotropic(0.05))),
-        Box::new(HintsHidden(Box::new(ggx(Alpha::Isotropic(0.05))))),
+        Box::new(HintsHidden::of(ggx(Alpha::Isotropic(0.05)))),
         Box::new(user_models::UserGgx::isotropic(0.05)),
         Box::new(ggx(Alpha::Anisotropic(0.1, 0.4))),
-        Box::new(HintsHidden(Box::new(ggx(Alpha::Anisotropic(0.1, 0.4))))),
+        Box::new(HintsHidden::of(ggx(Alpha::Anisotropic(0.1, 0.4)))),
         Box::new(user_models::UserGgx { alpha_x: 0.1, alpha_y: 0.4, isotropic: false }),
-        Box::new(DeclaresMirror(Box::new(user_models::UserGgx {
+        Box::new(HintsHidden::declaring_mirror(user_models::UserGgx {
             alpha_x: 0.1,
             alpha_y: 0.4,
             isotropic: false,
-        }))),
+        })),
     ];
     let config = CheckConfig::default();
     for m in &models {

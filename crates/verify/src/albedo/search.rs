@@ -574,23 +574,30 @@ mod tests {
     /// points are 0.5° apart.
     #[test]
     fn the_hemisphere_set_covers_every_direction() {
+        // The largest angle from a probe (a finer Fibonacci set, rotated, and the horizon
+        // ring), mapped by `fold`, to the nearest direction of `set`.
+        let covering = |set: &ScanSet, fold: fn(DVec3) -> DVec3| {
+            let dirs: Vec<DVec3> = set
+                .directions
+                .iter()
+                .map(|&(t, p)| brdf::geometry::spherical_direction(t, p))
+                .collect();
+            let m = 40_000;
+            let probes = (0..m).map(|i| {
+                let w = fibonacci(i, m, true);
+                DVec3::new(w.x * 0.8 - w.y * 0.6, w.x * 0.6 + w.y * 0.8, w.z)
+            });
+            let horizon = (0..720)
+                .map(|k| brdf::geometry::spherical_direction(MAX_THETA_O, k as f64 * TAU / 720.0));
+            let worst = probes
+                .chain(horizon)
+                .map(fold)
+                .map(|w| dirs.iter().map(|d| d.dot(w)).fold(-1.0f64, f64::max).min(1.0).acos())
+                .fold(0.0f64, f64::max);
+            (dirs, worst)
+        };
         let set = ScanSet::hemisphere();
-        let dirs: Vec<DVec3> = set
-            .directions
-            .iter()
-            .map(|&(t, p)| brdf::geometry::spherical_direction(t, p))
-            .collect();
-        let m = 40_000;
-        let probes = (0..m).map(|i| {
-            let w = fibonacci(i, m, true);
-            DVec3::new(w.x * 0.8 - w.y * 0.6, w.x * 0.6 + w.y * 0.8, w.z)
-        });
-        let horizon = (0..720)
-            .map(|k| brdf::geometry::spherical_direction(MAX_THETA_O, k as f64 * TAU / 720.0));
-        let worst = probes
-            .chain(horizon)
-            .map(|w| dirs.iter().map(|d| d.dot(w)).fold(-1.0f64, f64::max).min(1.0).acos())
-            .fold(0.0f64, f64::max);
+        let (_, worst) = covering(set, |w| w);
         eprintln!("measured covering {}°", worst.to_degrees());
         assert!(
             worst <= set.covering,
@@ -601,24 +608,8 @@ mod tests {
         assert!(set.neighbours.iter().all(|n| n.len() >= 4), "every point has neighbours");
         // The quarter: every direction's image in 0 ≤ φ ≤ π/2 within the same covering.
         let quarter = ScanSet::quarter();
-        let images: Vec<DVec3> = quarter
-            .directions
-            .iter()
-            .map(|&(t, p)| brdf::geometry::spherical_direction(t, p))
-            .collect();
+        let (images, worst) = covering(quarter, |w| DVec3::new(w.x.abs(), w.y.abs(), w.z));
         assert!(images.iter().all(|w| w.x >= 0.0 && w.y >= 0.0), "all in the quarter");
-        let probes = (0..m).map(|i| {
-            let w = fibonacci(i, m, true);
-            DVec3::new((w.x * 0.8 - w.y * 0.6).abs(), (w.x * 0.6 + w.y * 0.8).abs(), w.z)
-        });
-        let horizon = (0..720).map(|k| {
-            let w = brdf::geometry::spherical_direction(MAX_THETA_O, k as f64 * TAU / 720.0);
-            DVec3::new(w.x.abs(), w.y.abs(), w.z)
-        });
-        let worst = probes
-            .chain(horizon)
-            .map(|w| images.iter().map(|d| d.dot(w)).fold(-1.0f64, f64::max).min(1.0).acos())
-            .fold(0.0f64, f64::max);
         eprintln!("quarter: {} directions, covering {}°", images.len(), worst.to_degrees());
         assert!(worst <= quarter.covering, "quarter covering {}°", worst.to_degrees());
         assert!(images.len() < set.directions.len() * 3 / 10, "{} directions", images.len());
