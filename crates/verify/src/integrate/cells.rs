@@ -280,11 +280,10 @@ const GRADED_FLOOR: f64 = 1.0 / 64.0;
 /// the narrowest panel). Measured, not proven, on the models and directions of
 /// `tests/albedo_errors.rs`.
 fn grade_above_horizon(frame: &LobeFrame, breaks: &mut Vec<f64>, width: f64) {
-    // As `LobeFrame::alpha_breaks` computes it, so that it is one of the breaks.
-    let kink = (FRAC_PI_2 - frame.axis.z.clamp(-1.0, 1.0).acos()).abs();
-    if !(kink > 0.0 && kink < width) {
+    // The first of the frame's horizon kinks, |π/2 − θa|, one of the breaks.
+    let Some(kink) = frame.horizon_kinks().next().filter(|&k| k <= FRAC_PI_2 && k < width) else {
         return;
-    }
+    };
     let Some(i) = breaks.iter().position(|&b| b > kink) else { return };
     if i == 0 || (breaks[i - 1] - kink).abs() > 1e-15 {
         return;
