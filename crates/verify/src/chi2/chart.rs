@@ -550,10 +550,10 @@ fn coarse_cell_mass(
     for (x, wx) in G3 {
         let t = tc + th * x;
         let s = (1.0 - t * t).max(0.0).sqrt();
-        for (a, b) in arc_pieces(frame, t, s, p0, p1) {
+        for (a, b, region) in arc_pieces(frame, t, s, p0, p1) {
             let (pc, ph) = (0.5 * (a + b), 0.5 * (b - a));
             for (y, wy) in G2 {
-                let v = pdf(frame.direction(t, s, pc + ph * y));
+                let v = pdf(frame.direction_in(region, t, s, pc + ph * y));
                 if v.is_finite() {
                     sum += wx * th * wy * ph * v;
                 }
@@ -564,7 +564,7 @@ fn coarse_cell_mass(
 }
 
 /// The pieces of the sector `[p0, p1]` on which the direction at cos α = `t` stays on one side
-/// of the horizon: the sector intersected with the upper and the lower arc of
+/// of the horizon, with that side: the sector intersected with the upper and the lower arc of
 /// `LobeFrame::phi_breaks`, taken modulo 2π.
 pub(crate) fn arc_pieces(
     frame: &LobeFrame,
@@ -572,12 +572,12 @@ pub(crate) fn arc_pieces(
     s: f64,
     p0: f64,
     p1: f64,
-) -> impl Iterator<Item = (f64, f64)> {
-    let arcs = [Region::Upper, Region::Lower].map(|r| frame.phi_breaks(r, t, s));
-    arcs.into_iter().flatten().flat_map(move |[a, _, b]| {
+) -> impl Iterator<Item = (f64, f64, Region)> {
+    let arcs = [Region::Upper, Region::Lower].map(|r| frame.phi_breaks(r, t, s).map(|b| (b, r)));
+    arcs.into_iter().flatten().flat_map(move |([a, _, b], r)| {
         [-1.0, 0.0, 1.0].into_iter().filter_map(move |m: f64| {
             let (lo, hi) = (a.max(p0 + m * TAU), b.min(p1 + m * TAU));
-            (hi > lo).then_some((lo - m * TAU, hi - m * TAU))
+            (hi > lo).then_some((lo - m * TAU, hi - m * TAU, r))
         })
     })
 }

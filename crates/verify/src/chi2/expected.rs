@@ -1,16 +1,22 @@
 //! The expected-counts phase: N·∫_cell pdf dω for every cell of a chart, and the failure bin
 //! N·(1 − ∫_{S²} pdf dω).
 //!
-//! - **Adaptive cells** (any chart, any density): in the chart's frame, dω = d cos α dφ, the
-//!   inner integral over φ runs on the pieces of the sector on either side of the horizon
-//!   (the arcs of `LobeFrame::phi_breaks`, in closed form), the outer one over cos α is broken
-//!   where those arcs appear or vanish and where the horizon crosses the sector's edges, and
-//!   each outer piece is mapped by the smoothstep t²(3 − 2t) (the √ behaviour at an arc's end
-//!   becomes smooth). Both are adaptive Clenshaw–Curtis to an absolute error of 1 % of the
+//! - **Adaptive cells** (any chart, any density), to an absolute error of 1 % of the
 //!   statistical fluctuation √E of the cell's count, so the integration gets more accurate as
 //!   N grows: a relative error δ per cell adds about δ²·E to the statistic, far below its
 //!   spread √(2·dof). (Mitsuba 3's fixed 4×4 trapezoid points per cell reject correct
-//!   Beckmann and GGX samplers at 10⁷ samples, as measured for this project.)
+//!   Beckmann and GGX samplers at 10⁷ samples, as measured for this project.) In the chart's
+//!   frame, dω = d cos α dφ:
+//!   - first a tensor 9 × 9 Clenshaw–Curtis rule, accepted where the horizon does not cross
+//!     the cell, the pdf is positive at all 81 nodes (edges and corners included) and the
+//!     embedded 5 × 5 rule agrees to the target — most cells of a lobe chart (a test checks
+//!     the accepted values against the adaptive rule run a hundred times tighter);
+//!   - otherwise the inner integral over φ runs on the pieces of the sector on either side of
+//!     the horizon (the arcs of `LobeFrame::phi_breaks`, in closed form, each direction kept on
+//!     its arc's side: `LobeFrame::direction_in`), the outer one over cos α is broken where
+//!     those arcs appear or vanish and where the horizon crosses the sector's edges, and each
+//!     outer piece is mapped by the smoothstep t²(3 − 2t) (the √ behaviour at an arc's end
+//!     becomes smooth); both adaptive Clenshaw–Curtis.
 //! - **Grid cells** (a sampler with a grid of θ and φ lines between which its density is
 //!   smooth: tables, MERL, environment maps): each cell, cut along the grid's lines unless the
 //!   chart already follows them, is integrated in (θ, φ) with the Jacobian sin θ by a tensor
@@ -36,8 +42,8 @@ use serde::Serialize;
 use super::chart::arc_pieces;
 use super::{Chart, ChartKind};
 use crate::integrate::{
-    Domain, Integral, IntegrationConfig, NonFinite, Rule, integrate_line_until,
-    integrate_on_grid_or, integrate_robust, six_point,
+    Domain, Integral, IntegrationConfig, NonFinite, Rule, clenshaw_curtis_5, clenshaw_curtis_9,
+    integrate_line_until, integrate_on_grid_or, integrate_robust, six_point,
 };
 
 /// The counts the claimed pdf predicts.
@@ -231,10 +237,64 @@ fn cell_probability(
         _ => {
             let rough = n * probe * chart.solid_angle(i);
             let tol = 0.01 * rough.max(1.0).sqrt() / n;
-            adaptive_cell(&pdf, chart, t_lo, t_hi, p0, p1, tol)
+            tensor_cell(&pdf, chart, t_lo, t_hi, p0, p1, tol)
+                .unwrap_or_else(|| adaptive_cell(&pdf, chart, t_lo, t_hi, p0, p1, tol))
         }
     };
     (Some(p), bad.get())
+}
+
+/// ∫ pdf over a cell of the chart's frame, (cos α, φ) ∈ [t_lo, t_hi] × [p0, p1], by the
+/// tensor Clenshaw–Curtis rule of 9 × 9 points in (cos α, φ), accepted when the horizon does not
+/// cross the cell (where the pdf of a BRDF sampler kinks or jumps), the pdf is positive at
+/// every node (a support edge inside the cell, e.g. where wo·h = 0 for visible normals, puts
+/// some node — the rule's nodes include the cell's edges and corners — at 0), and the rule
+/// agrees with its embedded 5 × 5 rule to `tol`; `None` otherwise, for [`adaptive_cell`]. The
+/// lower rule's error bounds the difference on a smooth integrand, so accepting the higher
+/// one is conservative; the adaptive rule starts from these same nodes.
+fn tensor_cell(
+    pdf: &dyn Fn(DVec3) -> f64,
+    chart: &Chart,
+    t_lo: f64,
+    t_hi: f64,
+    p0: f64,
+    p1: f64,
+    tol: f64,
+) -> Option<f64> {
+    let frame = chart.frame();
+    let inside = |t: f64| t > t_lo && t < t_hi;
+    if frame.horizon_kinks().map(f64::cos).any(inside)
+        || [p0, p1].into_iter().filter_map(|p| frame.horizon_crossing(p)).map(f64::cos).any(inside)
+    {
+        return None;
+    }
+    let t_mid = 0.5 * (t_lo + t_hi);
+    let s_mid = (1.0 - t_mid * t_mid).max(0.0).sqrt();
+    let mut pieces = arc_pieces(frame, t_mid, s_mid, p0, p1);
+    if pieces.next().map(|(a, b, _)| (a, b)) != Some((p0, p1)) || pieces.next().is_some() {
+        return None;
+    }
+    let (th, pc, ph) = (0.5 * (t_hi - t_lo), 0.5 * (p0 + p1), 0.5 * (p1 - p0));
+    let (nine, five) = (clenshaw_curtis_9(), clenshaw_curtis_5());
+    let (mut value, mut check) = (0.0, 0.0);
+    for (i, &(x, wx)) in nine.iter().enumerate() {
+        // The cell's edges, a relative 1e-12 inside (see `line::inside`).
+        let t = (t_mid + th * x).clamp(t_lo + 1e-12 * th, t_hi - 1e-12 * th);
+        let s = (1.0 - t * t).max(0.0).sqrt();
+        for (j, &(y, wy)) in nine.iter().enumerate() {
+            let phi = (pc + ph * y).clamp(p0 + 1e-12 * ph, p1 - 1e-12 * ph);
+            let v = pdf(frame.direction(t, s, phi));
+            if v.is_nan() || v <= 0.0 {
+                return None;
+            }
+            value += wx * wy * v;
+            if i % 2 == 0 && j % 2 == 0 {
+                check += five[i / 2].1 * five[j / 2].1 * v;
+            }
+        }
+    }
+    let (value, check) = (value * th * ph, check * th * ph);
+    ((value - check).abs() <= tol).then_some(value)
 }
 
 /// ∫ pdf over a cell of the chart's frame, (cos α, φ) ∈ [t_lo, t_hi] × [p0, p1], to the
@@ -261,12 +321,12 @@ fn adaptive_cell(
     let inner_tol = 0.1 * tol / height;
     let inner = |t: f64| {
         let s = (1.0 - t * t).max(0.0).sqrt();
-        let f = |phi: f64| {
-            spent.set(spent.get() + 1);
-            pdf(frame.direction(t, s, phi))
-        };
         arc_pieces(frame, t, s, p0, p1)
-            .map(|(a, b)| {
+            .map(|(a, b, region)| {
+                let f = |phi: f64| {
+                    spent.set(spent.get() + 1);
+                    pdf(frame.direction_in(region, t, s, phi))
+                };
                 let share = inner_tol * (b - a) / width;
                 integrate_line_until(&f, a, b, share, Rule::ClenshawCurtis, 10, &stop).value
             })
@@ -328,4 +388,109 @@ fn gauss_cell(
         }
     }
     sum
+}
+
+#[cfg(test)]
+mod tests {
+    use brdf::geometry::spherical_direction;
+    use brdf::microfacet::{Alpha, Distribution, Masking};
+    use brdf::models::{AshikhminShirley, Fresnel, Microfacet, MicrofacetSampling};
+    use brdf::sampler::BrdfAt;
+    use brdf::{Brdf, LobeHint, Phong, PhongNormalization, Rgb};
+
+    use super::*;
+
+    const N: f64 = 1e6;
+
+    /// The cells' sizes and the chart of `sampler`'s lobe, with each cell's bounds.
+    fn cells(chart: &Chart) -> impl Iterator<Item = (f64, f64, f64, f64)> + '_ {
+        (0..chart.cells()).map(|i| {
+            let (r, k) = (i / chart.cols(), i % chart.cols());
+            let ((t_hi, t_lo), (p0, p1)) = (chart.ring(r), chart.sector(r, k));
+            (t_lo, t_hi, p0, p1)
+        })
+    }
+
+    /// Where the tensor rule accepts a cell, it is within the cell's target of the adaptive
+    /// rule run a hundred times tighter (a second method): on lobes sharp, anisotropic and cut
+    /// by the horizon at grazing `wo`; and it accepts most cells, so the path is exercised.
+    #[test]
+    fn tensor_cells_agree_with_the_adaptive_rule() {
+        let beckmann = Microfacet::new(
+            Distribution::Beckmann,
+            Alpha::Anisotropic(0.05, 0.2),
+            Masking::HeightCorrelated,
+            Fresnel::One,
+            MicrofacetSampling::Vndf,
+        )
+        .unwrap();
+        let phong = Phong::new(1000.0, Rgb::ONE, PhongNormalization::Energy).unwrap();
+        let shirley = AshikhminShirley::new(100.0, 1000.0, Rgb::splat(0.05), Rgb::splat(0.5));
+        let shirley = shirley.unwrap();
+        let cases: [(&dyn Brdf, f64, f64); 4] = [
+            (&beckmann, 85f64.to_radians(), 1.1),
+            (&beckmann, 30f64.to_radians(), 0.0),
+            (&phong, 60f64.to_radians(), 0.4),
+            (&shirley, 80f64.to_radians(), 0.0),
+        ];
+        for (model, theta, phi) in cases {
+            let at = BrdfAt::new(model, spherical_direction(theta, phi));
+            let chart = Chart::lobe(at.lobe().unwrap(), 50, 100);
+            let pdf = |w: DVec3| at.pdf(w);
+            let (mut accepted, mut with_mass) = (0, 0);
+            for (t_lo, t_hi, p0, p1) in cells(&chart) {
+                let reference = adaptive_cell(&pdf, &chart, t_lo, t_hi, p0, p1, 1e-9 / N);
+                let tol = 0.01 * (N * reference).max(1.0).sqrt() / N;
+                let reference = adaptive_cell(&pdf, &chart, t_lo, t_hi, p0, p1, 0.01 * tol);
+                if N * reference < 1.0 {
+                    continue;
+                }
+                with_mass += 1;
+                if let Some(v) = tensor_cell(&pdf, &chart, t_lo, t_hi, p0, p1, tol) {
+                    accepted += 1;
+                    assert!(
+                        (v - reference).abs() <= tol,
+                        "{} at θo {theta}: cell {t_lo}..{t_hi} × {p0}..{p1}: {v} against {reference} ± {tol}",
+                        model.name()
+                    );
+                }
+            }
+            assert!(
+                accepted * 10 >= with_mass * 8,
+                "{}: {accepted} of {with_mass} cells",
+                model.name()
+            );
+        }
+    }
+
+    /// A jump inside a cell, away from the horizon, makes the two rules disagree: the cell is
+    /// left to the adaptive rule. So is a cell the horizon crosses, even with a smooth pdf.
+    #[test]
+    fn cells_with_a_jump_or_the_horizon_are_left_to_the_adaptive_rule() {
+        let chart = Chart::equal_area(50, 100);
+        // Row 10 (cos θ from 0.6 to 0.56), sector 20: a jump at 0.3 of its azimuths (one at
+        // the middle, by symmetry, both rules integrate exactly).
+        let (r, k) = (10, 20);
+        let ((t_hi, t_lo), (p0, p1)) = (chart.ring(r), chart.sector(r, k));
+        let normal = DVec3::Z.cross(chart.direction(0.5 * (t_lo + t_hi), p0 + 0.3 * (p1 - p0)));
+        let jump = |w: DVec3| if w.dot(normal) < 0.0 { 1.0 } else { 0.25 };
+        let tol = 0.01 * (N * 0.001).sqrt() / N;
+        assert_eq!(tensor_cell(&jump, &chart, t_lo, t_hi, p0, p1, tol), None);
+        let smooth = |w: DVec3| 1.0 + w.x;
+        assert!(tensor_cell(&smooth, &chart, t_lo, t_hi, p0, p1, tol).is_some());
+        // A lobe chart about an oblique axis: the horizon crosses some of its cells.
+        let tilted = LobeHint { axis: spherical_direction(1.2, 0.0), width: 0.3, elongation: None };
+        let chart = Chart::lobe(tilted, 50, 100);
+        let crossed = cells(&chart).filter(|&(t_lo, t_hi, p0, p1)| {
+            let z = |t: f64, p: f64| chart.direction(t, p).z;
+            let zs = [z(t_lo, p0), z(t_lo, p1), z(t_hi, p0), z(t_hi, p1)];
+            zs.iter().any(|z| *z > 0.0) && zs.iter().any(|z| *z < 0.0)
+        });
+        let mut n = 0;
+        for (t_lo, t_hi, p0, p1) in crossed {
+            n += 1;
+            assert_eq!(tensor_cell(&smooth, &chart, t_lo, t_hi, p0, p1, 1.0), None);
+        }
+        assert!(n > 10, "{n} crossed cells");
+    }
 }

@@ -48,6 +48,41 @@ pub(crate) fn rule(n: usize) -> &'static [(f64, f64)] {
     RULES[n - 1].get_or_init(|| gauss_legendre(n))
 }
 
+/// Nodes and weights of the (n + 1)-point Clenshaw–Curtis rule on [−1, 1] (n even): the nodes
+/// cos(kπ/n), ends included, and the weights
+/// w_k = (c_k/n)(1 − Σ_{j=1}^{n/2} b_j cos(2jkπ/n)/(4j² − 1)), c = 1 at the ends and 2 inside,
+/// b = 1 for j = n/2 and 2 below (Trefethen, *Spectral Methods in MATLAB*, 2000, `clencurt`;
+/// Waldvogel 2006). The rule of n/2 is the even-indexed nodes of this one: the pair shares its
+/// evaluations. Exact for polynomials of degree n.
+pub(crate) fn clenshaw_curtis(n: usize) -> Nodes {
+    assert!(n >= 2 && n.is_multiple_of(2), "Clenshaw–Curtis rules here have an even n");
+    (0..=n)
+        .map(|k| {
+            let theta = PI * k as f64 / n as f64;
+            let sum: f64 = (1..=n / 2)
+                .map(|j| {
+                    let b = if 2 * j == n { 1.0 } else { 2.0 };
+                    b * (2.0 * j as f64 * theta).cos() / (4.0 * (j * j) as f64 - 1.0)
+                })
+                .sum();
+            let c = if k == 0 || k == n { 1.0 } else { 2.0 };
+            (theta.cos(), c / n as f64 * (1.0 - sum))
+        })
+        .collect()
+}
+
+/// The 9-point Clenshaw–Curtis rule, whose even nodes are the 5-point one (chi-square cells).
+pub(crate) fn clenshaw_curtis_9() -> &'static [(f64, f64)] {
+    static NINE: OnceLock<Nodes> = OnceLock::new();
+    NINE.get_or_init(|| clenshaw_curtis(8))
+}
+
+/// The 5-point Clenshaw–Curtis rule (the even nodes of [`clenshaw_curtis_9`]).
+pub(crate) fn clenshaw_curtis_5() -> &'static [(f64, f64)] {
+    static FIVE: OnceLock<Nodes> = OnceLock::new();
+    FIVE.get_or_init(|| clenshaw_curtis(4))
+}
+
 /// The 6-point rule of the chi-square cells cut along a grid's lines.
 pub(crate) fn six_point() -> &'static [(f64, f64)] {
     static SIX: OnceLock<Nodes> = OnceLock::new();
@@ -57,6 +92,27 @@ pub(crate) fn six_point() -> &'static [(f64, f64)] {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Clenshaw–Curtis: the 5-point weights are 1/15, 8/15, 12/15 (Trefethen 2000), the
+    /// 9-point rule integrates x^k exactly up to k = 8 (x^10 to 7.2e-5), and its even nodes are
+    /// the 5-point rule's.
+    #[test]
+    fn clenshaw_curtis_rules_have_their_weights_and_degree() {
+        let five = clenshaw_curtis(4);
+        for (got, want) in five.iter().map(|p| p.1).zip([1.0, 8.0, 12.0, 8.0, 1.0]) {
+            assert!((got - want / 15.0).abs() < 1e-15, "{five:?}");
+        }
+        let nine = clenshaw_curtis(8);
+        let moment = |k: i32| nine.iter().map(|&(x, w)| w * x.powi(k)).sum::<f64>();
+        for k in 0..=8 {
+            let exact = if k % 2 == 1 { 0.0 } else { 2.0 / (k as f64 + 1.0) };
+            assert!((moment(k) - exact).abs() < 1e-15, "x^{k}: {}", moment(k));
+        }
+        assert!((moment(10) - 2.0 / 11.0).abs() > 1e-5);
+        for (i, &(x, _)) in five.iter().enumerate() {
+            assert_eq!(x, nine[2 * i].0);
+        }
+    }
 
     /// The 3- and 6-point nodes and weights against the values tabulated in Abramowitz &
     /// Stegun, Table 25.4; every n-point rule integrates x^(2n−2) exactly.

@@ -50,7 +50,9 @@ mod sphere;
 mod trap;
 
 pub(crate) use cells::{CellAccuracy, Cells, integrate_cells};
-pub(crate) use gauss::{gauss_legendre, pair as gauss_pair, six_point};
+pub(crate) use gauss::{
+    clenshaw_curtis_5, clenshaw_curtis_9, gauss_legendre, pair as gauss_pair, six_point,
+};
 pub use grid::integrate_grid;
 pub(crate) use line::integrate_line_until;
 pub use line::{LineEstimate, Rule, integrate_line, integrate_panels, support_panels};
@@ -408,7 +410,7 @@ fn coarse_panels<F: Fn(DVec3) -> f64 + ?Sized>(
                 let (sa, ca) = (c + h * x).sin_cos();
                 if let Some(pb) = frame.phi_breaks_at(*region, ca, sa, peaks) {
                     let m = inner_magnitude(
-                        |phi| trap.eval(frame.direction(ca, sa, phi)),
+                        |phi| trap.eval(frame.direction_in(*region, ca, sa, phi)),
                         pb.as_slice(),
                     );
                     sum += wx * h * sa * m;
@@ -475,7 +477,7 @@ fn nested<F: Fn(DVec3) -> f64 + Sync + ?Sized>(
                 return (0.0, 0.0);
             };
             let pb = pb.as_slice();
-            let at = |phi: f64| trap.eval(frame.direction(ca, sa, phi));
+            let at = |phi: f64| trap.eval(frame.direction_in(p.region, ca, sa, phi));
             let tol = (0.05 * rel * inner_magnitude(at, pb)).max(inner_floor);
             let inner = if split_support {
                 let arc = pb[pb.len() - 1] - pb[0];

@@ -25,6 +25,11 @@ pub(crate) enum Region {
     Lower,
 }
 
+/// The |z| [`LobeFrame::direction_in`] gives a direction that rounded to the wrong side of
+/// the horizon: 2⁻⁵⁶, the size of the rounding noise in the z of a computed unit direction
+/// (a quarter of an ulp of 1).
+pub(crate) const HORIZON_Z: f64 = 1.0 / (1u64 << 56) as f64;
+
 /// The frame `(s, t, a)` around a lobe axis `a`.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct LobeFrame {
@@ -114,6 +119,27 @@ impl LobeFrame {
     pub(crate) fn direction(&self, cos_a: f64, sin_a: f64, phi: f64) -> DVec3 {
         let (sp, cp) = phi.sin_cos();
         cos_a * self.axis + sin_a * (cp * self.s + sp * self.t)
+    }
+
+    /// [`LobeFrame::direction`] on the side of the horizon of `region`: a direction whose z
+    /// rounds to the other side (or to 0), as happens at the ends of the horizon arcs, gets
+    /// z = ±[`HORIZON_Z`] — the limit from inside the region, which is the value an integral
+    /// over the region needs (see `line::inside`).
+    ///
+    /// Without it, where a circle about the axis is nearly tangent to the horizon the arcs'
+    /// ends (`phi_breaks`) and the computed directions disagree on the side by rounding, the
+    /// integrand jumps inside a panel within 10⁻¹² of its end, and the adaptive rules bisect
+    /// to their maximum depth there: 7449 evaluations instead of 337 for one chi-square cell
+    /// of Beckmann (0.05, 0.2) at θo = 60°.
+    #[inline]
+    pub(crate) fn direction_in(&self, region: Region, cos_a: f64, sin_a: f64, phi: f64) -> DVec3 {
+        let mut w = self.direction(cos_a, sin_a, phi);
+        match region {
+            Region::Upper if w.z <= 0.0 => w.z = HORIZON_Z,
+            Region::Lower if w.z >= 0.0 => w.z = -HORIZON_Z,
+            _ => {}
+        }
+        w
     }
 
     /// The inner panels at this α: `[lo, mid, hi]` of the arc of the region, or `None` when
@@ -241,5 +267,44 @@ mod tests {
         let b = f.alpha_breaks(Region::Upper, Some(0.1));
         assert!(b.iter().any(|x| (x - (FRAC_PI_2 - 1.3)).abs() < 1e-15), "{b:?}");
         assert!(b.windows(2).all(|w| w[0] < w[1] && w[1] - w[0] <= MAX_ALPHA_PANEL + 1e-15));
+    }
+
+    /// At the ends of the horizon arcs a computed direction's z is rounding noise, on either
+    /// side; `direction_in` puts it on its region's side, and changes nothing else.
+    #[test]
+    fn directions_in_a_region_stay_on_its_side_of_the_horizon() {
+        let f = LobeFrame::new(spherical_direction(85f64.to_radians(), 0.3));
+        let (mut wrong, mut ends) = (0, 0);
+        for i in 1..2000 {
+            let alpha = PI * i as f64 / 2000.0;
+            let (sa, ca) = alpha.sin_cos();
+            for region in [Region::Upper, Region::Lower] {
+                let Some([lo, mid, hi]) = f.phi_breaks(region, ca, sa) else { continue };
+                for phi in [lo, hi, mid] {
+                    let raw = f.direction(ca, sa, phi);
+                    let w = f.direction_in(region, ca, sa, phi);
+                    let on_side = match region {
+                        Region::Upper => raw.z > 0.0,
+                        Region::Lower => raw.z < 0.0,
+                    };
+                    if phi != mid {
+                        ends += 1;
+                        wrong += usize::from(!on_side);
+                    }
+                    if on_side {
+                        assert_eq!(w, raw);
+                    } else {
+                        assert!(raw.z.abs() < 1e-15, "{raw}");
+                        assert_eq!((w.x, w.y, w.z.abs()), (raw.x, raw.y, HORIZON_Z));
+                    }
+                    match region {
+                        Region::Upper => assert!(w.z > 0.0),
+                        Region::Lower => assert!(w.z < 0.0),
+                    }
+                }
+            }
+        }
+        // The arcs' ends fall on the wrong side about half the time.
+        assert!(wrong * 5 > ends && wrong * 5 < 4 * ends, "{wrong} of {ends}");
     }
 }
