@@ -86,6 +86,17 @@ pub fn upper_direction() -> impl Strategy<Value = DVec3> {
     prop_oneof![6 => hemisphere_direction(), 2 => near_horizon(), 2 => near_pole()]
 }
 
+/// A direction of the upper hemisphere whose z is log-uniform between the smallest subnormal
+/// (5e-324) and 1e-12: closer to the horizon than [`near_horizon`] goes, down to where z², z⁴
+/// and products of cosines underflow.
+pub fn grazing() -> impl Strategy<Value = DVec3> {
+    (-323.3..-12.0f64, 0.0..TAU).prop_map(|(e, phi)| {
+        let z = 10f64.powf(e).max(f64::from_bits(1));
+        let s = (1.0 - z * z).sqrt();
+        DVec3::new(s * phi.cos(), s * phi.sin(), z)
+    })
+}
+
 /// A pair (wi, wo) of upper-hemisphere directions.
 pub fn direction_pair() -> impl Strategy<Value = (DVec3, DVec3)> {
     (upper_direction(), upper_direction())
@@ -200,6 +211,39 @@ pub fn finite_values(model: &dyn Brdf, c: &PropertyConfig) -> Result<(), String>
             }
             if let Some(s) = model.sample(wo, u)
                 && (!s.wi.is_finite() || !s.pdf.is_finite() || !s.weight.is_finite())
+            {
+                return Err(fail(format!(
+                    "sample(wo, u = {u:?}) = {s:?} at wo = {:?}",
+                    wo.to_array()
+                )));
+            }
+            Ok(())
+        }),
+    )
+}
+
+/// No NaN where a direction grazes the horizon ([`grazing`]: wi, wo or both, and the pair
+/// that graze on opposite sides, whose half vector is as short as their z): eval, pdf and a
+/// sample at a grazing wo. An infinity is allowed here — it can be the correctly rounded value
+/// of a BRDF that grows like 1/(cos θi cos θo) beyond the largest `f64` — NaN never is.
+pub fn no_nan_at_grazing(model: &dyn Brdf, c: &PropertyConfig) -> Result<(), String> {
+    let s = (grazing(), grazing(), upper_direction(), 0..4u8, unit_square());
+    report(
+        "no_nan_at_grazing",
+        runner(c.cases).run(&s, |(a, b, other, case, u)| {
+            let (wi, wo) = match case {
+                0 => (a, other),
+                1 => (other, a),
+                2 => (a, b),
+                _ => (a, DVec3::new(-a.x, -a.y, b.z)),
+            };
+            let f = model.eval(wi, wo);
+            let pdf = model.pdf(wi, wo);
+            if f.0.iter().any(|v| v.is_nan()) || pdf.is_nan() {
+                return Err(fail(format!("f = {f:?}, pdf = {pdf} at {}", pair_text(wi, wo))));
+            }
+            if let Some(s) = model.sample(wo, u)
+                && (s.wi.is_nan() || s.pdf.is_nan() || s.weight.0.iter().any(|v| v.is_nan()))
             {
                 return Err(fail(format!(
                     "sample(wo, u = {u:?}) = {s:?} at wo = {:?}",
@@ -340,6 +384,7 @@ macro_rules! brdf_property_tests {
             $crate::brdf_property_tests!(@one $model, $config, positivity);
             $crate::brdf_property_tests!(@one $model, $config, reciprocity);
             $crate::brdf_property_tests!(@one $model, $config, finite_values);
+            $crate::brdf_property_tests!(@one $model, $config, no_nan_at_grazing);
             $crate::brdf_property_tests!(@one $model, $config, sample_consistency);
             $crate::brdf_property_tests!(@one $model, $config, pdf_support);
             $crate::brdf_property_tests!(@one $model, $config, energy);
@@ -414,6 +459,55 @@ mod tests {
             assert!(err.contains("declared_symmetry") && err.contains("image"), "{err}");
         }
         assert!(super::declared_symmetry(&Lopsided(false, false), &c).is_ok());
+    }
+
+    /// A GGX whose D normalizes h = wi + wo (as textbooks write it) is NaN where both
+    /// directions graze on opposite sides (h·h underflows to 0): the property finds it; the
+    /// built-in GGX, which scales such a short h first, passes.
+    #[test]
+    fn a_nan_at_grazing_fails_the_property() {
+        use brdf::microfacet::{Alpha, Distribution, Masking};
+        use brdf::models::{Fresnel, Microfacet, MicrofacetSampling};
+        use brdf::{Brdf, BrdfSample};
+        use glam::{DVec2, DVec3};
+        struct Textbook(Microfacet);
+        impl Brdf for Textbook {
+            fn name(&self) -> String {
+                "textbook GGX".into()
+            }
+            fn eval(&self, wi: DVec3, wo: DVec3) -> Rgb {
+                if wi.z <= 0.0 || wo.z <= 0.0 {
+                    return Rgb::ZERO;
+                }
+                let h = (wi + wo).normalize();
+                let a2 = 0.09;
+                let t = h.z * h.z * (a2 - 1.0) + 1.0;
+                let d = a2 / (std::f64::consts::PI * t * t);
+                let lambda = |w: DVec3| {
+                    let s = a2 * (1.0 - w.z * w.z) / (w.z * w.z);
+                    s / (2.0 * (1.0 + (1.0 + s).sqrt()))
+                };
+                Rgb::splat(d / ((1.0 + lambda(wi) + lambda(wo)) * 4.0 * wi.z * wo.z))
+            }
+            fn sample(&self, wo: DVec3, u: DVec2) -> Option<BrdfSample> {
+                self.0.sample(wo, u)
+            }
+            fn pdf(&self, wi: DVec3, wo: DVec3) -> f64 {
+                self.0.pdf(wi, wo)
+            }
+        }
+        let ggx = Microfacet::new(
+            Distribution::Ggx,
+            Alpha::Isotropic(0.3),
+            Masking::HeightCorrelated,
+            Fresnel::One,
+            MicrofacetSampling::Vndf,
+        )
+        .unwrap();
+        let c = super::PropertyConfig::default();
+        assert!(super::no_nan_at_grazing(&ggx, &c).is_ok());
+        let err = super::no_nan_at_grazing(&Textbook(ggx), &c).unwrap_err();
+        assert!(err.contains("no_nan_at_grazing") && err.contains("NaN"), "{err}");
     }
 
     #[test]

@@ -80,7 +80,7 @@ impl GgxKernel {
     }
 
     /// D at m/‖m‖ as (numerator, denominator) = (m·m)²/(π αx αy) and t², to be folded into
-    /// the caller's one division.
+    /// the caller's one division; `m` as [`V3::unshrunk`] gives it.
     #[inline(always)]
     fn d_parts<R: Real>(&self, m: V3<R>) -> (R, R) {
         let mm = m.dot(m);
@@ -100,7 +100,7 @@ impl GgxKernel {
     pub(crate) fn shape<R: Real>(&self, masking: Masking, wi: V3<R>, wo: V3<R>) -> R {
         let zero = R::splat(0.0);
         let up = R::and(wi.z.gt(zero), wo.z.gt(zero));
-        let (dn, dd) = self.d_parts(wi + wo);
+        let (dn, dd) = self.d_parts((wi + wo).unshrunk());
         let (bi, bo) = (self.stretched_length(wi), self.stretched_length(wo));
         let den = match masking {
             Masking::HeightCorrelated => R::splat(2.0) * (wo.z * bi + wi.z * bo),
@@ -113,6 +113,7 @@ impl GgxKernel {
     /// horizon).
     #[inline(always)]
     fn density<R: Real>(&self, draw: GgxDraw, wo: V3<R>, m: V3<R>, bo: R) -> R {
+        let m = m.unshrunk();
         let (dn, dd) = self.d_parts(m);
         match draw {
             GgxDraw::Normals => (dn * m.z) / (dd * (R::splat(4.0) * wo.dot(m))),

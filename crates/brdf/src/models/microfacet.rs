@@ -193,7 +193,7 @@ impl Microfacet {
     fn beckmann_eval<R: Real>(&self, b: &Beckmann, wi: V3<R>, wo: V3<R>, lambda_o: R) -> [R; 3] {
         let zero = R::splat(0.0);
         let below = R::or(wi.z.le(zero), wo.z.le(zero));
-        let h = normalized(wi + wo);
+        let h = (wi + wo).normalized();
         let d = b.d_lanes(h);
         let none = R::or(below, d.eq(zero));
         if R::all(none) {
@@ -255,7 +255,7 @@ impl Microfacet {
     fn beckmann_pdf<R: Real>(&self, b: &Beckmann, wi: V3<R>, wo: V3<R>, vndf_den: R) -> R {
         let zero = R::splat(0.0);
         let below = R::or(wi.z.le(zero), wo.z.le(zero));
-        let h = normalized(wi + wo);
+        let h = (wi + wo).normalized();
         let d = b.d_lanes(h);
         let p = match self.sampling {
             MicrofacetSampling::Ndf => d * h.z / (R::splat(4.0) * wo.dot(h)),
@@ -356,7 +356,7 @@ impl Microfacet {
         // The density, value and weight at h' = normalize(wi + wo), as `pdf` and `eval`
         // compute them: at grazing wo the drawn h and h' differ by rounding amplified by
         // 1/(wo·h), and the sample must agree with `pdf(wi, wo)`.
-        let h = (wi + wo).normalize();
+        let h = V3::of(wi + wo).normalized().vec();
         Some((wi, h, self.ndf.d(h)))
     }
 
@@ -416,13 +416,6 @@ impl Microfacet {
         }
         self.beckmann_pdf(b, V3::of(wi), V3::of(wo), self.vndf_den(b, wo))
     }
-}
-
-/// m/‖m‖ as glam's `normalize` computes it: m times 1/√(m·m).
-#[inline(always)]
-fn normalized<R: Real>(m: V3<R>) -> V3<R> {
-    let inv = R::splat(1.0) / m.dot(m).sqrt();
-    V3::new(m.x * inv, m.y * inv, m.z * inv)
 }
 
 /// A Beckmann model's constants at one `wo` above the horizon (see

@@ -301,7 +301,43 @@ impl<R: Real> V3<R> {
     pub fn scale_sub(self, k: R, o: Self) -> Self {
         V3::new(k * self.x - o.x, k * self.y - o.y, k * self.z - o.z)
     }
+
+    /// The vector scaled by 2³⁰⁰ (exactly: a power of two), lane by lane, until its squared
+    /// length is at least [`SHORT_SQUARED`] (at most four times: a subnormal vector reaches
+    /// 2⁻¹⁷⁴), for quantities homogeneous of degree 0 in it (its direction, D at its
+    /// direction) computed through powers of its length that would underflow: the half
+    /// vector m = wi + wo of two directions that graze the horizon on opposite sides is as
+    /// short as their z. A lane whose vector is not that short keeps its bits.
+    #[inline(always)]
+    pub fn unshrunk(self) -> Self {
+        let mut m = self;
+        for _ in 0..4 {
+            let short = m.dot(m).lt(R::splat(SHORT_SQUARED));
+            if !R::any(short) {
+                break;
+            }
+            let k = R::select(short, R::splat(TWO_POW_300), R::splat(1.0));
+            m = V3::new(m.x * k, m.y * k, m.z * k);
+        }
+        m
+    }
+
+    /// The unit vector m/‖m‖ as glam's `normalize` computes it (m times 1/√(m·m)), of
+    /// [`V3::unshrunk`]: a vector so short that m·m underflows has a direction too.
+    #[inline(always)]
+    pub fn normalized(self) -> Self {
+        let m = self.unshrunk();
+        let inv = R::splat(1.0) / m.dot(m).sqrt();
+        V3::new(m.x * inv, m.y * inv, m.z * inv)
+    }
 }
+
+/// The squared length below which [`V3::unshrunk`] scales a vector: (m·m)² still clears the
+/// smallest normal `f64` above it.
+pub const SHORT_SQUARED: f64 = 1e-120;
+
+/// 2³⁰⁰, the exact scale of [`V3::unshrunk`].
+const TWO_POW_300: f64 = 2.037_035_976_334_486e90;
 
 impl<R: Real> std::ops::Add for V3<R> {
     type Output = Self;
