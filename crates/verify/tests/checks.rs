@@ -480,3 +480,14 @@ fn the_pole_is_tested_once_for_an_anisotropic_model() {
     let iso = Lambertian::new(Rgb::ONE).unwrap();
     assert_eq!(config().outgoing_directions(&iso).len(), config().theta_o_deg.len());
 }
+
+// The property suite of `brdf_property_tests!` on a table: the course's Phong n = 10,
+// multilinear between its nodes.
+verify::brdf_property_tests!(
+    table_property_suite,
+    brdf::spec::load_model_file(std::path::Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../data/tables/phong10.ron"
+    )))
+    .unwrap()
+);

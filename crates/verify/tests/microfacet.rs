@@ -1,7 +1,8 @@
 //! The checks of microfacet theory — `ndf_normalization`, `masking`, `vndf_sampling`,
 //! `white_furnace` — failing on a model with the broken component each looks for and passing
 //! on the correct models; the white furnace against a closed form and a second integration
-//! method; the seven general checks on the built-in microfacet models and a plastic `Sum`.
+//! method; the seven general checks on the built-in microfacet models and a plastic `Sum`, and
+//! the property suite of `brdf_property_tests!` on them.
 
 mod broken_models;
 
@@ -397,3 +398,56 @@ fn failed_draws_have_the_measure_the_pdf_leaves_out() {
         assert!((measure - implied).abs() < 1e-3 * implied, "{}: {measure} vs {implied}", m.name());
     }
 }
+
+// The property suite of `brdf_property_tests!` on the built-in microfacet models: GGX with a
+// conductor, anisotropic Beckmann, GGX's spherical caps, and the plastic `Sum`.
+verify::brdf_property_tests!(
+    ggx_conductor_property_suite,
+    Microfacet::new(
+        Distribution::Ggx,
+        Alpha::Isotropic(0.3),
+        Masking::HeightCorrelated,
+        Fresnel::Conductor { eta: Rgb::new(0.2, 0.9, 1.1), k: Rgb::new(3.9, 2.4, 2.2) },
+        MicrofacetSampling::Vndf,
+    )
+    .unwrap()
+);
+verify::brdf_property_tests!(
+    beckmann_anisotropic_property_suite,
+    Microfacet::new(
+        Distribution::Beckmann,
+        Alpha::Anisotropic(0.1, 0.4),
+        Masking::HeightCorrelated,
+        Fresnel::One,
+        MicrofacetSampling::Vndf,
+    )
+    .unwrap()
+);
+verify::brdf_property_tests!(
+    ggx_caps_separable_property_suite,
+    Microfacet::new(
+        Distribution::Ggx,
+        Alpha::Anisotropic(0.2, 0.5),
+        Masking::Separable,
+        Fresnel::Dielectric { eta: 1.5 },
+        MicrofacetSampling::VndfSphericalCap,
+    )
+    .unwrap()
+);
+verify::brdf_property_tests!(
+    plastic_sum_property_suite,
+    brdf::models::Sum::new(vec![
+        Box::new(Lambertian::new(Rgb::splat(0.5)).unwrap()),
+        Box::new(
+            Microfacet::new(
+                Distribution::Ggx,
+                Alpha::Isotropic(0.2),
+                Masking::HeightCorrelated,
+                Fresnel::Dielectric { eta: 1.5 },
+                MicrofacetSampling::Vndf,
+            )
+            .unwrap()
+        ),
+    ])
+    .unwrap()
+);

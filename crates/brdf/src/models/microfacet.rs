@@ -201,7 +201,9 @@ impl Microfacet {
         }
         let g2 = self.masking.g2_lanes(b.lambda_lanes(wi), lambda_o);
         let shape = d * g2 / (R::splat(4.0) * wi.z * wo.z);
-        let skip = R::or(none, shape.eq(zero));
+        // G2 = 0 is 0 even where 4 cos θi cos θo underflows with it (a subnormal cos θi, whose
+        // Λ is ∞): 0/0 there.
+        let skip = R::or(R::or(none, g2.eq(zero)), shape.eq(zero));
         let f = match self.fresnel {
             Fresnel::One => [shape; 3],
             f => fresnel_times(&f, wo.dot(h), shape),
