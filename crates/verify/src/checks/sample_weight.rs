@@ -159,6 +159,34 @@ fn examine_drawn(
     Some(d)
 }
 
+/// How bad a draw is, for choosing the worst: ∞ when invalid, else its larger error.
+fn badness(d: &Draw) -> f64 {
+    if d.invalid.is_some() { f64::INFINITY } else { d.weight_err.max(d.pdf_err) }
+}
+
+/// The draws at one outgoing direction, reduced.
+struct DirectionSummary {
+    made: usize,
+    failed: usize,
+    max_weight_err: f64,
+    max_pdf_err: f64,
+    invalid: usize,
+    non_finite: Option<NonFiniteValue>,
+    worst: Option<Draw>,
+}
+
+impl DirectionSummary {
+    fn of(draws: Vec<Draw>, made: usize) -> DirectionSummary {
+        let failed = made - draws.len();
+        let max_weight_err = draws.iter().map(|d| d.weight_err).fold(0.0, f64::max);
+        let max_pdf_err = draws.iter().map(|d| d.pdf_err).fold(0.0, f64::max);
+        let invalid = draws.iter().filter(|d| d.invalid.is_some()).count();
+        let non_finite = draws.iter().find_map(|d| d.non_finite.clone());
+        let worst = draws.into_iter().max_by(|a, b| badness(a).total_cmp(&badness(b)));
+        DirectionSummary { made, failed, max_weight_err, max_pdf_err, invalid, non_finite, worst }
+    }
+}
+
 /// Runs the check.
 pub fn check(model: &dyn Brdf, config: &CheckConfig) -> CheckReport {
     let mut wos = crate::directions::hemisphere_set(24);
@@ -166,7 +194,10 @@ pub fn check(model: &dyn Brdf, config: &CheckConfig) -> CheckReport {
     wos.extend(config.outgoing_directions(model));
     let n = config.weight_draws;
     let edges = [0.0, 1e-12, 0.5, 1.0 - 1e-12, brdf::warp::ONE_MINUS_EPSILON];
-    let results: Vec<(Vec<Draw>, usize)> = wos
+    // Each direction's draws are reduced where they are made (the largest errors, the
+    // invalid count, the first non-finite value, the worst draw): 330 000 draws kept whole
+    // took 50 MB, and their allocation a third of the check's time.
+    let results: Vec<DirectionSummary> = wos
         .par_iter()
         .enumerate()
         .map(|(k, &wo)| {
@@ -174,28 +205,23 @@ pub fn check(model: &dyn Brdf, config: &CheckConfig) -> CheckReport {
             let mut us: Vec<DVec2> =
                 edges.iter().flat_map(|&a| edges.iter().map(move |&b| DVec2::new(a, b))).collect();
             us.extend((0..n).map(|_| DVec2::new(rng.random(), rng.random())));
-            let total = us.len();
             let draws = examine_all(model, wo, &us, &config.tolerances);
-            let failed = total - draws.len();
-            (draws, failed)
+            DirectionSummary::of(draws, us.len())
         })
         .collect();
-    let draws_made = results.iter().map(|r| r.0.len() + r.1).sum::<usize>();
-    let failed = results.iter().map(|r| r.1).sum::<usize>();
-    let all: Vec<&Draw> = results.iter().flat_map(|r| r.0.iter()).collect();
+    let draws_made = results.iter().map(|r| r.made).sum::<usize>();
+    let failed = results.iter().map(|r| r.failed).sum::<usize>();
     let tol = config.tolerances.consistency;
-    let max_w = all.iter().map(|d| d.weight_err).fold(0.0, f64::max);
-    let max_p = all.iter().map(|d| d.pdf_err).fold(0.0, f64::max);
-    let invalid = all.iter().filter(|d| d.invalid.is_some()).count();
-    let non_finite = all.iter().find_map(|d| d.non_finite.clone());
-    let worst = all
+    let max_w = results.iter().map(|r| r.max_weight_err).fold(0.0, f64::max);
+    let max_p = results.iter().map(|r| r.max_pdf_err).fold(0.0, f64::max);
+    let invalid = results.iter().map(|r| r.invalid).sum::<usize>();
+    let non_finite = results.iter().find_map(|r| r.non_finite.clone());
+    // The last of the equally worst draws in the order they were made, as one pass over all
+    // draws would pick it (`max_by` keeps the last maximum).
+    let worst = results
         .iter()
-        .max_by(|a, b| {
-            let key = |d: &Draw| {
-                if d.invalid.is_some() { f64::INFINITY } else { d.weight_err.max(d.pdf_err) }
-            };
-            key(a).total_cmp(&key(b))
-        })
+        .filter_map(|r| r.worst.as_ref())
+        .max_by(|a, b| badness(a).total_cmp(&badness(b)))
         .and_then(|d| {
             violation(d, &config.tolerances).map(|problem| WorstDraw {
                 wo: d.wo.into(),
