@@ -55,6 +55,7 @@ use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, TestCaseError, TestError, TestRng, TestRunner};
 
 use crate::checks;
+use crate::checks::grazing;
 use crate::report::Direction;
 use crate::tolerance::Tolerances;
 
@@ -222,10 +223,12 @@ pub fn finite_values(model: &dyn Brdf, c: &PropertyConfig) -> Result<(), String>
     )
 }
 
-/// No NaN where a direction grazes the horizon ([`grazing`]: wi, wo or both, and the pair
+/// No NaN where a direction grazes the horizon ([`grazing()`]: wi, wo or both, and the pair
 /// that graze on opposite sides, whose half vector is as short as their z): eval, pdf and a
-/// sample at a grazing wo. An infinity is allowed here — it can be the correctly rounded value
-/// of a BRDF that grows like 1/(cos θi cos θo) beyond the largest `f64` — NaN never is.
+/// sample at a grazing wo, by the predicates of [`checks::grazing`] (which `positivity` and
+/// `pdf_support` apply to their deterministic grazing pairs). An infinity is allowed here — it
+/// can be the correctly rounded value of a BRDF that grows like 1/(cos θi cos θo) beyond the
+/// largest `f64` — NaN never is.
 pub fn no_nan_at_grazing(model: &dyn Brdf, c: &PropertyConfig) -> Result<(), String> {
     let s = (grazing(), grazing(), upper_direction(), 0..4u8, unit_square());
     report(
@@ -237,18 +240,13 @@ pub fn no_nan_at_grazing(model: &dyn Brdf, c: &PropertyConfig) -> Result<(), Str
                 2 => (a, b),
                 _ => (a, DVec3::new(-a.x, -a.y, b.z)),
             };
-            let f = model.eval(wi, wo);
-            let pdf = model.pdf(wi, wo);
-            if f.0.iter().any(|v| v.is_nan()) || pdf.is_nan() {
-                return Err(fail(format!("f = {f:?}, pdf = {pdf} at {}", pair_text(wi, wo))));
+            let (f, pdf) = (model.eval(wi, wo), model.pdf(wi, wo));
+            let pointwise = grazing::f_violation(f).or_else(|| grazing::pdf_violation(pdf));
+            if let Some(problem) = pointwise {
+                return Err(fail(format!("{problem} (NaN) at {}", pair_text(wi, wo))));
             }
-            if let Some(s) = model.sample(wo, u)
-                && (s.wi.is_nan() || s.pdf.is_nan() || s.weight.0.iter().any(|v| v.is_nan()))
-            {
-                return Err(fail(format!(
-                    "sample(wo, u = {u:?}) = {s:?} at wo = {:?}",
-                    wo.to_array()
-                )));
+            if let Some(problem) = model.sample(wo, u).and_then(|s| grazing::sample_violation(&s)) {
+                return Err(fail(format!("{problem} (NaN), u = {u:?}, wo = {:?}", wo.to_array())));
             }
             Ok(())
         }),

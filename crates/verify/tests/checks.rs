@@ -147,6 +147,38 @@ fn nan_values_fail_every_pointwise_check_and_the_energy_check() {
     assert!(r.summary.contains("non-finite"), "{}", r.summary);
 }
 
+/// A NaN confined to pairs that graze the horizon down to subnormal z (a textbook GGX's
+/// normalize(wi + wo)) fails `positivity` and `pdf_support` at such a pair; the built-in GGX,
+/// the same model elsewhere, passes both.
+#[test]
+fn a_nan_where_directions_graze_fails_positivity_and_pdf_support() {
+    use brdf::microfacet::{Alpha, Distribution, Masking};
+    use brdf::models::{Fresnel, Microfacet, MicrofacetSampling};
+    let ggx = || {
+        Microfacet::new(
+            Distribution::Ggx,
+            Alpha::Isotropic(0.3),
+            Masking::HeightCorrelated,
+            Fresnel::One,
+            MicrofacetSampling::Vndf,
+        )
+        .unwrap()
+    };
+    let textbook = TextbookGgx(ggx());
+    for name in [CheckName::Positivity, CheckName::PdfSupport] {
+        let r = assert_fails(&textbook, name);
+        assert!(r.summary.contains("NaN"), "{}", r.summary);
+        let non_finite = match &r.figures {
+            Figures::Positivity(f) => f.non_finite.clone(),
+            Figures::PdfSupport(f) => f.non_finite.clone(),
+            _ => None,
+        };
+        let at = non_finite.expect("the NaN is reported with its pair").at;
+        assert!(at.wi.vector[2] < 1e-12 && at.wo.vector[2] < 1e-12, "{at:?}");
+        assert_passes(&ggx(), name);
+    }
+}
+
 #[test]
 fn pdf_normalization_fails_on_a_scaled_pdf_and_passes_on_correct_models() {
     let m = ScaledPdf { inner: phong(10.0, PhongNormalization::Lobe), scale: 1.02 };

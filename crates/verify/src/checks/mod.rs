@@ -6,6 +6,7 @@
 //! `masking`, `vndf_sampling`, `white_furnace`). [`checks_for`] gives the list for a model.
 
 pub mod energy;
+pub mod grazing;
 pub mod masking;
 pub mod ndf_normalization;
 pub mod pdf_integral;

@@ -1,5 +1,6 @@
 //! `pdf_support`: pdf(wi, wo) > 0 wherever f_r(wi, wo)·cos θi > 0, and pdf ≥ 0 and finite
-//! everywhere.
+//! everywhere; and not NaN at the pairs of [`super::grazing`], whose directions graze the
+//! horizon down to subnormal z.
 //!
 //! Where f·cos θi > 0 but the sampler can never go, importance sampling is biased: the
 //! estimator misses that part of the integral whatever the number of samples. "f·cos θi > 0"
@@ -8,6 +9,7 @@
 //! 0, and that is rounding, not a hole in the support.
 
 use brdf::{Brdf, Rgb};
+use rayon::prelude::*;
 use serde::Serialize;
 
 use super::scan::scan_pairs;
@@ -62,15 +64,23 @@ pub fn check(model: &dyn Brdf, config: &CheckConfig) -> CheckReport {
             let pdf = model.pdf(wi, wo);
             violation(f_cos, pdf, &scale, tol).map(|_| (wi, wo, f_cos.max_channel(), pdf))
         });
-    let non_finite =
-        bad.iter().find(|b| !b.3.is_finite()).map(|b| NonFiniteValue::new("pdf", b.0, b.1, b.3));
+    let grazing = super::grazing::pairs();
+    let grazing_nan = grazing
+        .par_iter()
+        .find_first(|&&(wi, wo)| super::grazing::pdf_violation(model.pdf(wi, wo)).is_some());
+    let evaluated = evaluated + grazing.len();
+    let non_finite = bad
+        .iter()
+        .find(|b| !b.3.is_finite())
+        .map(|b| NonFiniteValue::new("pdf", b.0, b.1, b.3))
+        .or_else(|| grazing_nan.map(|&(wi, wo)| NonFiniteValue::new("pdf", wi, wo, f64::NAN)));
     let zero = bad.iter().filter(|b| b.3 == 0.0).count();
     let negative = bad.iter().filter(|b| b.3 < 0.0).count();
     let worst = bad.iter().max_by(|a, b| {
         let key = |x: &(glam::DVec3, glam::DVec3, f64, f64)| if x.3 < 0.0 { -x.3 } else { x.2 };
         key(a).total_cmp(&key(b))
     });
-    let passed = bad.is_empty();
+    let passed = bad.is_empty() && non_finite.is_none();
     let summary = match (&non_finite, worst) {
         (Some(nf), _) => format!("non-finite pdf: {nf}"),
         (None, Some(w)) if negative > 0 && w.3 < 0.0 => {

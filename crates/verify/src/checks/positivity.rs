@@ -2,10 +2,12 @@
 //!
 //! The minimum of f over a dense deterministic set of pairs (Fibonacci directions, near-pole
 //! and near-horizon directions, rings around the lobe) plus random pairs, refined by a local
-//! search around the worst pair. Any NaN or infinite value fails the check.
+//! search around the worst pair. Any NaN or infinite value fails the check; and a NaN at the
+//! pairs of [`super::grazing`], whose directions graze the horizon down to subnormal z.
 
 use brdf::{Brdf, Rgb};
 use glam::DVec3;
+use rayon::prelude::*;
 use serde::Serialize;
 
 use super::scan::{refine_pair, scan_pairs};
@@ -60,8 +62,18 @@ pub fn check(model: &dyn Brdf, config: &CheckConfig) -> CheckReport {
         Some(Seen { min, wi, wo, nan })
     });
     let name = CheckName::Positivity;
-    if let Some(bad) = seen.iter().find(|s| s.nan.is_some()) {
-        let nf = NonFiniteValue::new("eval", bad.wi, bad.wo, bad.nan.unwrap_or(f64::NAN));
+    let grazing = super::grazing::pairs();
+    let grazing_nan = grazing
+        .par_iter()
+        .find_first(|&&(wi, wo)| super::grazing::f_violation(model.eval(wi, wo)).is_some());
+    let evaluated = evaluated + grazing.len();
+    let first_bad = seen
+        .iter()
+        .find(|s| s.nan.is_some())
+        .map(|s| (s.wi, s.wo, s.nan.unwrap_or(f64::NAN)))
+        .or_else(|| grazing_nan.map(|&(wi, wo)| (wi, wo, f64::NAN)));
+    if let Some(bad) = first_bad {
+        let nf = NonFiniteValue::new("eval", bad.0, bad.1, bad.2);
         return CheckReport {
             name,
             passed: false,

@@ -547,3 +547,49 @@ impl Brdf for WidthOff {
         true
     }
 }
+
+/// GGX α = 0.3 written from the textbook: h = normalize(wi + wo) and Λ through tan²θ. Where
+/// both directions graze the horizon on opposite sides, wi + wo is as short as their z, its
+/// squared length underflows and h, D, f and the pdf are NaN; elsewhere it is the built-in
+/// GGX (its sampler is the built-in's).
+pub struct TextbookGgx(pub brdf::models::Microfacet);
+
+impl TextbookGgx {
+    fn d_and_lambdas(wi: DVec3, wo: DVec3) -> (f64, f64, f64) {
+        let h = (wi + wo).normalize();
+        let a2 = 0.09;
+        let t = h.z * h.z * (a2 - 1.0) + 1.0;
+        let lambda = |w: DVec3| {
+            let s = a2 * (1.0 - w.z * w.z) / (w.z * w.z);
+            s / (2.0 * (1.0 + (1.0 + s).sqrt()))
+        };
+        (a2 / (PI * t * t), lambda(wi), lambda(wo))
+    }
+}
+
+impl Brdf for TextbookGgx {
+    fn name(&self) -> String {
+        "textbook GGX (α = 0.3)".into()
+    }
+    fn eval(&self, wi: DVec3, wo: DVec3) -> Rgb {
+        if wi.z <= 0.0 || wo.z <= 0.0 {
+            return Rgb::ZERO;
+        }
+        let (d, li, lo) = Self::d_and_lambdas(wi, wo);
+        Rgb::splat(d / ((1.0 + li + lo) * 4.0 * wi.z * wo.z))
+    }
+    fn sample(&self, wo: DVec3, u: DVec2) -> Option<BrdfSample> {
+        self.0.sample(wo, u)
+    }
+    fn pdf(&self, wi: DVec3, wo: DVec3) -> f64 {
+        if wi.z <= 0.0 || wo.z <= 0.0 {
+            return 0.0;
+        }
+        // D_wo(h) / (4 wo·h) = D(h) / (4 (1 + Λ(wo)) cos θo).
+        let (d, _, lo) = Self::d_and_lambdas(wi, wo);
+        d / (4.0 * (1.0 + lo) * wo.z)
+    }
+    fn is_isotropic(&self) -> bool {
+        true
+    }
+}
