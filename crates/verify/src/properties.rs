@@ -46,7 +46,7 @@
 //! that still shows f(wi, wo) ≠ f(wo, wi) — here f carries cos θi, so the two differ by the
 //! ratio of the cosines, cos 0 / cos 33.93° = 1.205.
 
-use std::f64::consts::{FRAC_PI_2, TAU};
+use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
 use brdf::Brdf;
 use brdf::geometry::spherical_direction;
@@ -230,7 +230,7 @@ pub fn finite_values(model: &dyn Brdf, c: &PropertyConfig) -> Result<(), String>
 /// can be the correctly rounded value of a BRDF that grows like 1/(cos θi cos θo) beyond the
 /// largest `f64` — NaN never is.
 pub fn no_nan_at_grazing(model: &dyn Brdf, c: &PropertyConfig) -> Result<(), String> {
-    let s = (grazing(), grazing(), upper_direction(), 0..4u8, unit_square());
+    let s = (grazing(), grazing(), upper_direction(), 0..5u8, unit_square());
     report(
         "no_nan_at_grazing",
         runner(c.cases).run(&s, |(a, b, other, case, u)| {
@@ -238,6 +238,12 @@ pub fn no_nan_at_grazing(model: &dyn Brdf, c: &PropertyConfig) -> Result<(), Str
                 0 => (a, other),
                 1 => (other, a),
                 2 => (a, b),
+                // Grazing on opposite sides, the azimuth turned by π as a computed direction
+                // would be (its x and y cancel with a's only to rounding), and exactly.
+                3 => {
+                    let (phi, s) = (a.y.atan2(a.x) + PI, (1.0 - b.z * b.z).sqrt());
+                    (a, DVec3::new(s * phi.cos(), s * phi.sin(), b.z))
+                }
                 _ => (a, DVec3::new(-a.x, -a.y, b.z)),
             };
             let (f, pdf) = (model.eval(wi, wo), model.pdf(wi, wo));

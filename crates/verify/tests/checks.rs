@@ -179,6 +179,19 @@ fn a_nan_where_directions_graze_fails_positivity_and_pdf_support() {
     }
 }
 
+/// A NaN weight only where wo grazes the horizon below cos θo ≈ 1e-162 fails `sample_weight`
+/// at a grazing wo; the Lambertian it wraps passes.
+#[test]
+fn a_nan_weight_at_a_grazing_wo_fails_sample_weight() {
+    let lambert = Lambertian::new(Rgb::splat(0.8)).unwrap();
+    let r = assert_fails(&GrazingNanWeight(lambert), CheckName::SampleWeight);
+    let Figures::SampleWeight(f) = &r.figures else { panic!("{r:?}") };
+    let nf = f.non_finite.clone().expect("the NaN draw is reported");
+    assert!(nf.at.wo.vector[2] < 1e-150, "{nf:?}");
+    assert!(r.summary.contains("grazing"), "{}", r.summary);
+    assert_passes(&lambert, CheckName::SampleWeight);
+}
+
 #[test]
 fn pdf_normalization_fails_on_a_scaled_pdf_and_passes_on_correct_models() {
     let m = ScaledPdf { inner: phong(10.0, PhongNormalization::Lobe), scale: 1.02 };

@@ -172,7 +172,9 @@ impl GgxKernel {
         let c = wo.dot(mh);
         let k = two * c / mh.dot(mh);
         let wi = mh.scale_sub(k, wo);
-        let m = wi + wo;
+        // Unshrunk for the ratios of m below as for D (a draw at a grazing wo can leave
+        // wi + wo as short as wo's z: wo·m and m_z·(…) underflowed to 0/0).
+        let m = (wi + wo).unshrunk();
         let pdf = self.density(draw, wo, m, bo);
         // B(wi) from the stretched wi = k (αx mh_x, αy mh_y, mh_z) − (αx wo_x, αy wo_y, wo_z),
         // whose products by α do not wait for k (one multiplication less after the division

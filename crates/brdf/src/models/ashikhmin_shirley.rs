@@ -151,7 +151,10 @@ impl AshikhminShirley {
         let kh = R::splat(0.5) * len;
         let power = self.half_vector_power(h);
         let cos_max = R::select(wi.z.lt(wo.z), wo.z, wi.z);
-        let lobe = R::splat(self.specular_scale) * power / (kh * cos_max);
+        // The lobe is 0 where h_zᵉ is, even where kh · max(cos θi, cos θo) underflows with it
+        // (wi and wo grazing on opposite sides, cos θ ≈ 1e-308): 0/0 there.
+        let lobe =
+            R::select(power.eq(zero), zero, R::splat(self.specular_scale) * power / (kh * cos_max));
         let pow5 = |c: R| {
             let m = one - R::splat(0.5) * c;
             one - m * m * m * m * m

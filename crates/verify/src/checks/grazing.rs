@@ -1,6 +1,7 @@
 //! No NaN where a direction grazes the horizon: the pairs with z from 1e-13 down to the
 //! smallest subnormal that `positivity` (f) and `pdf_support` (the pdf) add to their scans,
-//! and the predicates they and the property test `no_nan_at_grazing` share.
+//! the outgoing directions `sample_weight` draws at, and the predicates they and the property
+//! test `no_nan_at_grazing` share.
 //!
 //! Only NaN counts there. An infinity can be the correctly rounded value of a BRDF that grows
 //! like 1/(cos θi cos θo) (Ward's, Dür's normalization: 10³²⁰ at cos θ = 10⁻¹⁶⁰), so the
@@ -30,13 +31,24 @@ fn grazing(z: f64, phi: f64) -> DVec3 {
     DVec3::new(s * phi.cos(), s * phi.sin(), z)
 }
 
+/// The azimuth of the k-th grazing direction of each z.
+fn azimuth(k: usize) -> f64 {
+    0.3 + TAU * k as f64 / AZIMUTHS as f64
+}
+
+/// The grazing directions: 12 z × 6 azimuths (the outgoing directions `sample_weight` draws
+/// at for a NaN).
+pub fn directions() -> Vec<DVec3> {
+    (0..AZIMUTHS).flat_map(|k| Z.iter().map(move |&z| grazing(z, azimuth(k)))).collect()
+}
+
 /// The pairs (wi, wo): every grazing direction (12 z × 6 azimuths) with 8 directions of the
 /// hemisphere either way, with every other z at the same azimuth, and at the opposite one.
 pub fn pairs() -> Vec<(DVec3, DVec3)> {
     let others = hemisphere_set(8);
     let mut out = Vec::new();
     for k in 0..AZIMUTHS {
-        let phi = 0.3 + TAU * k as f64 / AZIMUTHS as f64;
+        let phi = azimuth(k);
         for &z in &Z {
             let g = grazing(z, phi);
             for &w in &others {

@@ -1,7 +1,8 @@
 //! `sample_weight`: every draw of `sample(wo, u)` is consistent with `eval` and `pdf`:
 //! `weight = f_r(wi, wo)·cos θi / pdf`, `pdf(wi, wo) = sample.pdf`, `wi` a unit vector of the
 //! upper hemisphere, pdf > 0 and finite (Mitsuba users asked for this check: its chi-square
-//! test never looks at `eval`).
+//! test never looks at `eval`); and no NaN in the draws at the grazing outgoing directions of
+//! [`super::grazing`] (z down to 5e-324), where an infinite weight is allowed.
 
 use brdf::batch::{Directions, RgbBatch, SampleBatch, Uniforms};
 use brdf::{Brdf, BrdfSample, Rgb};
@@ -159,6 +160,9 @@ fn examine_drawn(
     Some(d)
 }
 
+/// Random draws at each grazing outgoing direction, besides the 25 edge pairs of u.
+const GRAZING_RANDOM_DRAWS: usize = 39;
+
 /// How bad a draw is, for choosing the worst: ∞ when invalid, else its larger error.
 fn badness(d: &Draw) -> f64 {
     if d.invalid.is_some() { f64::INFINITY } else { d.weight_err.max(d.pdf_err) }
@@ -230,6 +234,31 @@ pub fn check(model: &dyn Brdf, config: &CheckConfig) -> CheckReport {
                 problem,
             })
         });
+    // Draws at the grazing outgoing directions (z down to 5e-324), for a NaN alone (an
+    // infinite weight can be the rounded value there): the 25 edge pairs of u and 39 more.
+    let mut rng = crate::shared::chunk_rng(config.seed, u64::MAX, 1);
+    let mut grazing_us: Vec<DVec2> =
+        edges.iter().flat_map(|&a| edges.iter().map(move |&b| DVec2::new(a, b))).collect();
+    grazing_us.extend((0..GRAZING_RANDOM_DRAWS).map(|_| DVec2::new(rng.random(), rng.random())));
+    let grazing_wos = super::grazing::directions();
+    let grazing_nan = grazing_wos.par_iter().find_map_first(|&wo| {
+        grazing_us.iter().find_map(|&u| {
+            let s = model.sample(wo, u)?;
+            super::grazing::sample_violation(&s).map(|p| (wo, u, s, p))
+        })
+    });
+    let draws_made = draws_made + grazing_wos.len() * grazing_us.len();
+    let non_finite = non_finite.or_else(|| {
+        grazing_nan.as_ref().map(|(wo, _, s, _)| NonFiniteValue::new("sample", s.wi, *wo, f64::NAN))
+    });
+    let worst = worst.or_else(|| {
+        grazing_nan.map(|(wo, u, s, problem)| WorstDraw {
+            wo: wo.into(),
+            u: [u.x, u.y],
+            wi: s.wi.into(),
+            problem,
+        })
+    });
     let passed = worst.is_none() && non_finite.is_none();
     let summary = match &worst {
         None => format!(

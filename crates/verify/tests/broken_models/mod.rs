@@ -593,3 +593,27 @@ impl Brdf for TextbookGgx {
         true
     }
 }
+
+/// A Lambertian whose sample weight is computed as ρ·cos²θo/cos²θo: right wherever cos²θo does
+/// not underflow, NaN (0/0) where wo grazes the horizon below cos θo ≈ 1.5e-162.
+pub struct GrazingNanWeight(pub brdf::Lambertian);
+
+impl Brdf for GrazingNanWeight {
+    fn name(&self) -> String {
+        "Lambertian with a weight through cos²θo".into()
+    }
+    fn eval(&self, wi: DVec3, wo: DVec3) -> Rgb {
+        self.0.eval(wi, wo)
+    }
+    fn sample(&self, wo: DVec3, u: DVec2) -> Option<BrdfSample> {
+        let s = self.0.sample(wo, u)?;
+        let c2 = wo.z * wo.z;
+        Some(BrdfSample { weight: s.weight * c2 / c2, ..s })
+    }
+    fn pdf(&self, wi: DVec3, wo: DVec3) -> f64 {
+        self.0.pdf(wi, wo)
+    }
+    fn is_isotropic(&self) -> bool {
+        true
+    }
+}
