@@ -465,55 +465,6 @@ mod tests {
         assert!(super::declared_symmetry(&Lopsided(false, false), &c).is_ok());
     }
 
-    /// A GGX whose D normalizes h = wi + wo (as textbooks write it) is NaN where both
-    /// directions graze on opposite sides (h·h underflows to 0): the property finds it; the
-    /// built-in GGX, which scales such a short h first, passes.
-    #[test]
-    fn a_nan_at_grazing_fails_the_property() {
-        use brdf::microfacet::{Alpha, Distribution, Masking};
-        use brdf::models::{Fresnel, Microfacet, MicrofacetSampling};
-        use brdf::{Brdf, BrdfSample};
-        use glam::{DVec2, DVec3};
-        struct Textbook(Microfacet);
-        impl Brdf for Textbook {
-            fn name(&self) -> String {
-                "textbook GGX".into()
-            }
-            fn eval(&self, wi: DVec3, wo: DVec3) -> Rgb {
-                if wi.z <= 0.0 || wo.z <= 0.0 {
-                    return Rgb::ZERO;
-                }
-                let h = (wi + wo).normalize();
-                let a2 = 0.09;
-                let t = h.z * h.z * (a2 - 1.0) + 1.0;
-                let d = a2 / (std::f64::consts::PI * t * t);
-                let lambda = |w: DVec3| {
-                    let s = a2 * (1.0 - w.z * w.z) / (w.z * w.z);
-                    s / (2.0 * (1.0 + (1.0 + s).sqrt()))
-                };
-                Rgb::splat(d / ((1.0 + lambda(wi) + lambda(wo)) * 4.0 * wi.z * wo.z))
-            }
-            fn sample(&self, wo: DVec3, u: DVec2) -> Option<BrdfSample> {
-                self.0.sample(wo, u)
-            }
-            fn pdf(&self, wi: DVec3, wo: DVec3) -> f64 {
-                self.0.pdf(wi, wo)
-            }
-        }
-        let ggx = Microfacet::new(
-            Distribution::Ggx,
-            Alpha::Isotropic(0.3),
-            Masking::HeightCorrelated,
-            Fresnel::One,
-            MicrofacetSampling::Vndf,
-        )
-        .unwrap();
-        let c = super::PropertyConfig::default();
-        assert!(super::no_nan_at_grazing(&ggx, &c).is_ok());
-        let err = super::no_nan_at_grazing(&Textbook(ggx), &c).unwrap_err();
-        assert!(err.contains("no_nan_at_grazing") && err.contains("NaN"), "{err}");
-    }
-
     #[test]
     fn failures_shrink_to_a_minimal_pair() {
         let c = (12.0 + 1.0) / std::f64::consts::TAU;

@@ -148,8 +148,8 @@ fn nan_values_fail_every_pointwise_check_and_the_energy_check() {
 }
 
 /// A NaN confined to pairs that graze the horizon down to subnormal z (a textbook GGX's
-/// normalize(wi + wo)) fails `positivity` and `pdf_support` at such a pair; the built-in GGX,
-/// the same model elsewhere, passes both.
+/// normalize(wi + wo)) fails `positivity` and `pdf_support` at such a pair, and the property
+/// `no_nan_at_grazing`; the built-in GGX, the same model elsewhere, passes all three.
 #[test]
 fn a_nan_where_directions_graze_fails_positivity_and_pdf_support() {
     use brdf::microfacet::{Alpha, Distribution, Masking};
@@ -177,6 +177,10 @@ fn a_nan_where_directions_graze_fails_positivity_and_pdf_support() {
         assert!(at.wi.vector[2] < 1e-12 && at.wo.vector[2] < 1e-12, "{at:?}");
         assert_passes(&ggx(), name);
     }
+    let c = verify::properties::PropertyConfig::default();
+    let err = verify::properties::no_nan_at_grazing(&textbook, &c).unwrap_err();
+    assert!(err.contains("no_nan_at_grazing") && err.contains("NaN"), "{err}");
+    assert!(verify::properties::no_nan_at_grazing(&ggx(), &c).is_ok());
 }
 
 /// A NaN weight only where wo grazes the horizon below cos θo ≈ 1e-162 fails `sample_weight`

@@ -109,11 +109,10 @@ impl GgxKernel {
         R::select(up, dn / (dd * den), zero)
     }
 
-    /// The density of wi drawn by `draw`, given `bo` = B(wo), at `m = wi + wo` (no check of the
-    /// horizon).
+    /// The density of wi drawn by `draw`, given `bo` = B(wo), at `m = wi + wo` as
+    /// [`V3::unshrunk`] gives it (no check of the horizon).
     #[inline(always)]
     fn density<R: Real>(&self, draw: GgxDraw, wo: V3<R>, m: V3<R>, bo: R) -> R {
-        let m = m.unshrunk();
         let (dn, dd) = self.d_parts(m);
         match draw {
             GgxDraw::Normals => (dn * m.z) / (dd * (R::splat(4.0) * wo.dot(m))),
@@ -126,7 +125,7 @@ impl GgxKernel {
     pub(crate) fn pdf<R: Real>(&self, draw: GgxDraw, wi: V3<R>, wo: V3<R>) -> R {
         let zero = R::splat(0.0);
         let up = R::and(wi.z.gt(zero), wo.z.gt(zero));
-        let p = self.density(draw, wo, wi + wo, self.stretched_length(wo));
+        let p = self.density(draw, wo, (wi + wo).unshrunk(), self.stretched_length(wo));
         R::select(up, p, zero)
     }
 

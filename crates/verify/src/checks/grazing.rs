@@ -14,6 +14,7 @@ use std::f64::consts::TAU;
 
 use brdf::{BrdfSample, Rgb};
 use glam::DVec3;
+use rayon::prelude::*;
 
 use crate::directions::hemisphere_set;
 
@@ -62,6 +63,16 @@ pub fn pairs() -> Vec<(DVec3, DVec3)> {
         }
     }
     out
+}
+
+/// The first of [`pairs`] (in their order) at which `violates(wi, wo)`, and how many pairs
+/// there are: the scan `positivity` and `pdf_support` add.
+pub fn first_violating_pair(
+    violates: impl Fn(DVec3, DVec3) -> bool + Sync,
+) -> (Option<(DVec3, DVec3)>, usize) {
+    let pairs = pairs();
+    let first = pairs.par_iter().find_first(|&&(wi, wo)| violates(wi, wo)).copied();
+    (first, pairs.len())
 }
 
 /// The property for f: no channel NaN. `Some` says what is wrong.

@@ -9,7 +9,6 @@
 //! 0, and that is rounding, not a hole in the support.
 
 use brdf::{Brdf, Rgb};
-use rayon::prelude::*;
 use serde::Serialize;
 
 use super::scan::scan_pairs;
@@ -64,16 +63,15 @@ pub fn check(model: &dyn Brdf, config: &CheckConfig) -> CheckReport {
             let pdf = model.pdf(wi, wo);
             violation(f_cos, pdf, &scale, tol).map(|_| (wi, wo, f_cos.max_channel(), pdf))
         });
-    let grazing = super::grazing::pairs();
-    let grazing_nan = grazing
-        .par_iter()
-        .find_first(|&&(wi, wo)| super::grazing::pdf_violation(model.pdf(wi, wo)).is_some());
-    let evaluated = evaluated + grazing.len();
+    let (grazing_nan, grazing) = super::grazing::first_violating_pair(|wi, wo| {
+        super::grazing::pdf_violation(model.pdf(wi, wo)).is_some()
+    });
+    let evaluated = evaluated + grazing;
     let non_finite = bad
         .iter()
         .find(|b| !b.3.is_finite())
         .map(|b| NonFiniteValue::new("pdf", b.0, b.1, b.3))
-        .or_else(|| grazing_nan.map(|&(wi, wo)| NonFiniteValue::new("pdf", wi, wo, f64::NAN)));
+        .or_else(|| grazing_nan.map(|(wi, wo)| NonFiniteValue::new("pdf", wi, wo, f64::NAN)));
     let zero = bad.iter().filter(|b| b.3 == 0.0).count();
     let negative = bad.iter().filter(|b| b.3 < 0.0).count();
     let worst = bad.iter().max_by(|a, b| {

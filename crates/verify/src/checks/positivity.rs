@@ -7,7 +7,6 @@
 
 use brdf::{Brdf, Rgb};
 use glam::DVec3;
-use rayon::prelude::*;
 use serde::Serialize;
 
 use super::scan::{refine_pair, scan_pairs};
@@ -62,16 +61,15 @@ pub fn check(model: &dyn Brdf, config: &CheckConfig) -> CheckReport {
         Some(Seen { min, wi, wo, nan })
     });
     let name = CheckName::Positivity;
-    let grazing = super::grazing::pairs();
-    let grazing_nan = grazing
-        .par_iter()
-        .find_first(|&&(wi, wo)| super::grazing::f_violation(model.eval(wi, wo)).is_some());
-    let evaluated = evaluated + grazing.len();
+    let (grazing_nan, grazing) = super::grazing::first_violating_pair(|wi, wo| {
+        super::grazing::f_violation(model.eval(wi, wo)).is_some()
+    });
+    let evaluated = evaluated + grazing;
     let first_bad = seen
         .iter()
         .find(|s| s.nan.is_some())
         .map(|s| (s.wi, s.wo, s.nan.unwrap_or(f64::NAN)))
-        .or_else(|| grazing_nan.map(|&(wi, wo)| (wi, wo, f64::NAN)));
+        .or_else(|| grazing_nan.map(|(wi, wo)| (wi, wo, f64::NAN)));
     if let Some(bad) = first_bad {
         let nf = NonFiniteValue::new("eval", bad.0, bad.1, bad.2);
         return CheckReport {

@@ -244,6 +244,14 @@ fn cell_probability(
     (Some(p), bad.get())
 }
 
+/// The cos α at which the horizon changes a sector [p0, p1]'s pieces: where its arcs appear or
+/// vanish (`LobeFrame::horizon_kinks`) and where it crosses the sector's edges.
+fn horizon_breaks(chart: &Chart, p0: f64, p1: f64) -> impl Iterator<Item = f64> + '_ {
+    let frame = chart.frame();
+    let crossings = [p0, p1].into_iter().filter_map(|p| frame.horizon_crossing(p));
+    frame.horizon_kinks().chain(crossings).map(f64::cos)
+}
+
 /// ∫ pdf over a cell of the chart's frame, (cos α, φ) ∈ [t_lo, t_hi] × [p0, p1], by the
 /// tensor Clenshaw–Curtis rule of 9 × 9 points in (cos α, φ), accepted when the horizon does not
 /// cross the cell (where the pdf of a BRDF sampler kinks or jumps), the pdf is positive at
@@ -262,10 +270,7 @@ fn tensor_cell(
     tol: f64,
 ) -> Option<f64> {
     let frame = chart.frame();
-    let inside = |t: f64| t > t_lo && t < t_hi;
-    if frame.horizon_kinks().map(f64::cos).any(inside)
-        || [p0, p1].into_iter().filter_map(|p| frame.horizon_crossing(p)).map(f64::cos).any(inside)
-    {
+    if horizon_breaks(chart, p0, p1).any(|t| t > t_lo && t < t_hi) {
         return None;
     }
     let t_mid = 0.5 * (t_lo + t_hi);
@@ -310,8 +315,7 @@ fn adaptive_cell(
 ) -> f64 {
     let frame = chart.frame();
     let mut breaks = vec![t_lo, t_hi];
-    breaks.extend(frame.horizon_kinks().map(f64::cos));
-    breaks.extend([p0, p1].into_iter().filter_map(|p| frame.horizon_crossing(p)).map(f64::cos));
+    breaks.extend(horizon_breaks(chart, p0, p1));
     breaks.retain(|t| *t >= t_lo && *t <= t_hi);
     breaks.sort_by(f64::total_cmp);
     breaks.dedup();
