@@ -8,6 +8,7 @@ use glam::DVec3;
 use super::half_vector::DiffuseMixture;
 use crate::error::{BrdfError, check_colour, check_non_negative, check_unit_colour};
 use crate::geometry::reflect_about_normal;
+use crate::simd::exp_log::{exp_m1, ln_1p};
 use crate::simd::trig::sin_cos_turns;
 use crate::simd::{Real, V3};
 use crate::{Brdf, LobeHint, Rgb};
@@ -101,7 +102,8 @@ impl AshikhminShirley {
     }
 
     /// The paper's half-vector draw (local frame), every lane; ln(1 − u₀) and the expm1 of
-    /// cos θ are `f64::ln_1p` and `f64::exp_m1` lane by lane.
+    /// cos θ by the [`ln_1p`] and [`exp_m1`] kernels (within 1 ulp of `f64::ln_1p` and, on
+    /// the draw's range x ≤ 0, of `f64::exp_m1`), as in the cosⁿ lobe's draw.
     #[inline(always)]
     fn sample_half_vector<R: Real>(&self, u0: R, u1: R) -> V3<R> {
         let (zero, one, three) = (R::splat(0.0), R::splat(1.0), R::splat(3.0));
@@ -123,7 +125,7 @@ impl AshikhminShirley {
         let sin_phi = R::select(R::or(q2, q3), -sin_p, sin_p);
         let e = R::splat(self.nu) * cos_phi * cos_phi + R::splat(self.nv) * sin_phi * sin_phi;
         // cos θ = (1 − u₀)^{1/(e+1)}, computed as in `PhongLobe` to keep sin θ accurate.
-        let m = ((-u0).map(f64::ln_1p) / (e + one)).map(f64::exp_m1);
+        let m = exp_m1(ln_1p(-u0) / (e + one));
         let cos_theta = one + m;
         let sin_theta = (-m * (R::splat(2.0) + m)).max0().sqrt();
         V3::new(sin_theta * cos_phi, sin_theta * sin_phi, cos_theta)

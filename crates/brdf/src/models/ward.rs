@@ -10,6 +10,7 @@ use super::Alpha;
 use super::half_vector::{DiffuseMixture, below_horizon};
 use crate::error::{BrdfError, check_colour};
 use crate::geometry::reflect_about_normal;
+use crate::simd::exp_log::{exp, ln_1p};
 use crate::simd::trig::sin_cos_turns;
 use crate::simd::{Real, V3};
 use crate::{Brdf, Elongation, LobeHint, Rgb};
@@ -130,13 +131,14 @@ impl Ward {
     /// The specular lobe without ρs and constant (e^(−E) times the variant's geometric factor)
     /// and the density of wi drawn through the half vector, computed together: one
     /// exponential serves both (E is the same for H = wi + wo and for h = H/‖H‖). Every lane,
-    /// for wi and wo above the horizon; e^(−E) is `f64::exp` lane by lane.
+    /// for wi and wo above the horizon; e^(−E) by the [`exp`] kernel (within 1 ulp of
+    /// `f64::exp`).
     #[inline(always)]
     fn lobe_and_pdf<R: Real>(&self, wi: V3<R>, wo: V3<R>) -> (R, R) {
         let zero = R::splat(0.0);
         let big_h = wi + wo;
         let len = big_h.dot(big_h).sqrt();
-        let g = (-self.exponent(big_h)).map(f64::exp);
+        let g = exp(-self.exponent(big_h));
         let hz2 = big_h.z * big_h.z;
         let lobe = match self.variant {
             WardVariant::Original => g / (wi.z * wo.z).sqrt(),
@@ -173,7 +175,7 @@ impl Ward {
     }
 
     /// A half vector drawn as Walter 2005 describes (local frame, upper hemisphere), every
-    /// lane; ln(1 − u₀) is `f64::ln_1p` lane by lane.
+    /// lane; ln(1 − u₀) by the [`ln_1p`] kernel (within 1 ulp of `f64::ln_1p`).
     #[inline(always)]
     fn sample_half_vector<R: Real>(&self, u0: R, u1: R) -> V3<R> {
         let one = R::splat(1.0);
@@ -183,7 +185,7 @@ impl Ward {
         let norm = (cx * cx + sy * sy).sqrt();
         let (cos_phi, sin_phi) = (cx / norm, sy / norm);
         let (a, b) = (cos_phi / ax, sin_phi / ay);
-        let tan2 = -(-u0).map(f64::ln_1p) / (a * a + b * b);
+        let tan2 = -ln_1p(-u0) / (a * a + b * b);
         let cos_theta = one / (one + tan2).sqrt();
         let sin_theta = (tan2 / (one + tan2)).sqrt();
         V3::new(sin_theta * cos_phi, sin_theta * sin_phi, cos_theta)
