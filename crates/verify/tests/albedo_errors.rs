@@ -82,6 +82,7 @@ const FINE: Effort = Effort {
     grid_orders: (8, 5),
     depth: 16,
     max_evaluations: 20_000_000,
+    undecided_evaluations: 20_000_000,
     thorough_peak: true,
     coarse_tol: 1e-13,
 };
@@ -140,8 +141,10 @@ fn error_estimates_bound_the_true_errors() {
             }
             // The search's cell rules, as the scan, the settling and the local search use them,
             // and the scan's at a tenth and at twice its budget.
-            let small = Effort { max_evaluations: 2_000, ..Effort::SCAN };
-            let large = Effort { max_evaluations: 40_000, ..Effort::SCAN };
+            let small =
+                Effort { max_evaluations: 2_000, undecided_evaluations: 2_000, ..Effort::SCAN };
+            let large =
+                Effort { max_evaluations: 40_000, undecided_evaluations: 40_000, ..Effort::SCAN };
             for (effort, ceiling) in [
                 (Effort::SCAN, f64::INFINITY),
                 (Effort::SCAN, 1.0 + 1e-6),

@@ -225,6 +225,7 @@ fn white_furnace_error_estimates_bound_with_loosened_grazing_nodes() {
         grid_orders: (8, 5),
         depth: 16,
         max_evaluations: 1_000_000,
+        undecided_evaluations: 1_000_000,
         thorough_peak: true,
         coarse_tol: 1e-10,
     };

@@ -29,8 +29,11 @@ pub struct Effort {
     pub grid_orders: (usize, usize),
     /// How many times a cell may be split in four.
     pub depth: u32,
-    /// Evaluations after which no cell is split any more.
+    /// Evaluations after which no cell is split any more…
     pub max_evaluations: u64,
+    /// …unless the albedo is within its error of the ceiling: then up to this many (at least
+    /// `max_evaluations`).
+    pub undecided_evaluations: u64,
     /// The peak discovery of models without a hint is the engine's (else the cheap one).
     pub thorough_peak: bool,
     /// The loosest target relative to ∫ f cos θi while the albedo stays below `ceiling`.
@@ -38,13 +41,19 @@ pub struct Effort {
 }
 
 impl Effort {
-    /// The scan's: thousands of directions, each a few thousand evaluations.
+    /// The scan's: thousands of directions, each a few thousand evaluations; up to 80 k where
+    /// the albedo stands within its error of the ceiling. Beckmann (0.05, 0.2) near normal
+    /// incidence is 1 − 3e-9, to be shown below 1 + 1e-6: with 20 k for every point, 278 of
+    /// its 1133 scan points were left to the settling, 20.9 M evaluations in all against
+    /// 15.3 M now (GGX α = 0.01: 5.6 → 3.4 M); the albedos far below the ceiling that never
+    /// converge (a MERL table's nearest-bin values) still stop at 20 k.
     pub const SCAN: Effort = Effort {
         rel_tol: 1e-7,
         orders: (6, 4),
         grid_orders: (3, 2),
         depth: 6,
         max_evaluations: 20_000,
+        undecided_evaluations: 80_000,
         thorough_peak: false,
         coarse_tol: 1e-4,
     };
@@ -56,6 +65,7 @@ impl Effort {
         grid_orders: (5, 3),
         depth: 10,
         max_evaluations: 200_000,
+        undecided_evaluations: 200_000,
         thorough_peak: true,
         coarse_tol: 1e-3,
     };
@@ -66,6 +76,7 @@ impl Effort {
         grid_orders: (6, 4),
         depth: 12,
         max_evaluations: 100_000,
+        undecided_evaluations: 100_000,
         thorough_peak: true,
         coarse_tol: 1e-11,
     };
@@ -131,6 +142,7 @@ pub fn albedo_estimate(
         orders,
         depth: effort.depth,
         max_evaluations: effort.max_evaluations,
+        undecided_evaluations: effort.undecided_evaluations.max(effort.max_evaluations),
         ceiling,
         coarse_tol: effort.coarse_tol,
     };

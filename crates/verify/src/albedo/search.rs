@@ -12,7 +12,8 @@
 //!    ([`Brdf::is_mirror_symmetric`]; 1133 directions, the same covering up to mirror
 //!    images). Each estimate is only as
 //!    accurate as showing it below the ceiling 1 + tolerance needs (down to 1e-3 of the
-//!    albedo where it is far below), and carries an error bound.
+//!    albedo where it is far below), carries an error bound, and may take up to four times
+//!    its budget while it stands within that bound of the ceiling.
 //! 2. **Settle.** Every scan point whose value plus its error reaches the ceiling, highest
 //!    first, is integrated again by [`Effort::SETTLE`], then, when that does not show it
 //!    below the ceiling, by the engine (cross-checked; at most [`MAX_ENGINE_SETTLES`] points),

@@ -59,8 +59,11 @@ pub(crate) struct CellAccuracy {
     pub orders: (usize, usize),
     /// How many times a cell may be split in four.
     pub depth: u32,
-    /// Evaluations after which no cell is split any more (the result is then `exhausted`).
+    /// Evaluations after which no cell is split any more (the result is then `exhausted`)…
     pub max_evaluations: u64,
+    /// …unless the value is within its error of `ceiling` (neither shown below it nor above
+    /// it): then up to this many (at least `max_evaluations`).
+    pub undecided_evaluations: u64,
     /// A level the caller compares the largest channel with (∞ for none): away from it, the
     /// error need only be half the distance to it, and at most `coarse_tol` of ∫|g| — enough
     /// to show the value below or above the level, at a fraction of the cost.
@@ -594,7 +597,17 @@ where
         .collect();
     let mut sums = Sums::of(&heap);
     let mut steps = 0u32;
-    while sums.largest_error() > allowed(&sums) && it.evaluations <= accuracy.max_evaluations {
+    // The budget: `max_evaluations`, extended to `undecided_evaluations` while the value stands
+    // within its error of the ceiling.
+    let undecided = |sums: &Sums| {
+        accuracy.ceiling.is_finite()
+            && (accuracy.ceiling - sums.largest_value()).abs() < sums.largest_error()
+    };
+    let within_budget = |evaluations: u64, sums: &Sums| {
+        evaluations <= accuracy.max_evaluations
+            || (evaluations <= accuracy.undecided_evaluations && undecided(sums))
+    };
+    while sums.largest_error() > allowed(&sums) && within_budget(it.evaluations, &sums) {
         let Some(worst) = heap.peek() else { break };
         if worst.depth_left == 0 {
             break;
@@ -724,6 +737,7 @@ mod tests {
         orders: (8, 5),
         depth: 6,
         max_evaluations: 10_000_000,
+        undecided_evaluations: 10_000_000,
         ceiling: f64::INFINITY,
         coarse_tol: 1e-13,
     };
