@@ -23,7 +23,12 @@ pub mod trig;
 
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
+use wide::bytemuck::cast;
 pub use wide::f64x4;
+use wide::u64x4;
+
+/// 2⁵², whose doubles' ulp is 1: adding it puts an integer of up to 52 bits in the mantissa.
+const TWO_52: f64 = 4_503_599_627_370_496.0;
 
 /// The lane count of [`f64x4`].
 pub const LANES: usize = 4;
@@ -263,14 +268,28 @@ impl Real for f64x4 {
         let (a, b) = (self.to_array(), o.to_array());
         f64x4::new([f(a[0], b[0]), f(a[1], b[1]), f(a[2], b[2]), f(a[3], b[3])])
     }
+    /// The scalar's bits, by integer operations on the lanes: `k + 1023` is placed in the low
+    /// mantissa bits of `k + 1023 + 2⁵²` (exact for an integer-valued k in range) and shifted
+    /// into the exponent field.
     #[inline(always)]
     fn pow2i(k: Self) -> Self {
-        f64x4::new(k.to_array().map(f64::pow2i))
+        let biased: u64x4 = cast(k + f64x4::splat(1023.0 + TWO_52));
+        cast(biased << 52)
     }
+    /// The scalar's bits, by integer operations on the lanes: the exponent field read as the
+    /// low mantissa bits of a double of exponent 52 (`2⁵² + e` exactly), the mantissa given the
+    /// exponent of 1.
     #[inline(always)]
     fn split_exponent(self) -> (Self, Self) {
-        let [a, b, c, d] = self.to_array().map(f64::split_exponent);
-        (f64x4::new([a.0, b.0, c.0, d.0]), f64x4::new([a.1, b.1, c.1, d.1]))
+        let bits: u64x4 = cast(self);
+        let field = (bits >> 52) & u64x4::splat(0x7ff);
+        let e = cast::<u64x4, f64x4>(field | u64x4::splat(TWO_52.to_bits()))
+            - f64x4::splat(TWO_52 + 1023.0);
+        let m: f64x4 = cast(
+            (bits & u64x4::splat(0x000f_ffff_ffff_ffff)) | u64x4::splat(0x3ff0_0000_0000_0000),
+        );
+        let high = m.simd_ge(f64x4::splat(std::f64::consts::SQRT_2));
+        (high.select(f64x4::splat(0.5) * m, m), high.select(e + f64x4::splat(1.0), e))
     }
 }
 
@@ -428,4 +447,67 @@ pub fn store_mask(s: &mut [bool], i: usize, m: f64x4) {
 pub fn mask_lanes(m: f64x4) -> [bool; LANES] {
     let bits = m.to_bitmask();
     [bits & 1 != 0, bits & 2 != 0, bits & 4 != 0, bits & 8 != 0]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The lanes' exponent arithmetic is the scalar's bit for bit: 2ᵏ for every k of the
+    /// range, and the split of doubles of every kind (normal, subnormal, zero, negative, ∞,
+    /// NaN, from a sweep of bit patterns), where the scalar's contract (positive normal)
+    /// holds and where it does not.
+    #[test]
+    fn exponent_lanes_are_the_scalar_bits() {
+        let ks: Vec<f64> = (-1023..=1024).map(f64::from).collect();
+        for c in ks.chunks(LANES) {
+            let k = f64x4::new([c[0], c[1 % c.len()], c[2 % c.len()], c[3 % c.len()]]);
+            let lanes = <f64x4 as Real>::pow2i(k).to_array();
+            for (l, &kl) in k.to_array().iter().enumerate() {
+                assert_eq!(lanes[l].to_bits(), f64::pow2i(kl).to_bits(), "2^{kl}");
+                if (-1022.0..=1023.0).contains(&kl) {
+                    assert_eq!(lanes[l], 2f64.powi(kl as i32), "2^{kl}");
+                }
+            }
+        }
+        let mut state = 0x243f_6a88_85a3_08d3u64;
+        let mut next = || {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            state
+        };
+        let special = [
+            0.0,
+            -0.0,
+            1.0,
+            2f64.sqrt(),
+            f64::MIN_POSITIVE,
+            5e-324,
+            f64::MAX,
+            f64::INFINITY,
+            f64::NAN,
+            -3.5,
+        ];
+        let xs: Vec<f64> =
+            special.into_iter().chain((0..40_000).map(|_| f64::from_bits(next()))).collect();
+        for c in xs.chunks(LANES) {
+            let at = |i: usize| c[i % c.len()];
+            let x = f64x4::new([at(0), at(1), at(2), at(3)]);
+            let (m, e) = x.split_exponent();
+            for (l, &xl) in x.to_array().iter().enumerate() {
+                let (ms, es) = xl.split_exponent();
+                assert_eq!(
+                    (m.to_array()[l].to_bits(), e.to_array()[l].to_bits()),
+                    (ms.to_bits(), es.to_bits()),
+                    "{xl:e}"
+                );
+                if xl.is_normal() && xl > 0.0 {
+                    // In two exact steps: 2^1024 itself overflows.
+                    let (a, b) = (es as i32 / 2, es as i32 - es as i32 / 2);
+                    assert_eq!(ms * 2f64.powi(a) * 2f64.powi(b), xl, "{xl:e} = {ms} · 2^{es}");
+                }
+            }
+        }
+    }
 }
