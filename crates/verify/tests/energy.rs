@@ -213,3 +213,26 @@ fn mirror_symmetric_models_are_scanned_over_a_quarter() {
         assert!((f.max_albedo - 0.98 * 1.05).abs() <= 1e-9 + f.error_estimate, "{summary}");
     }
 }
+
+/// The user models the benchmarks time (`benches/verify.rs`) pass every check, the grazing
+/// pairs of `positivity` and `pdf_support` included: a benchmark of a failing verdict would time
+/// other work than a user's passing one. (Their textbook form, NaN where Λ overflows at the
+/// horizon, fails: `broken_models::TextbookGgx` in `tests/checks.rs`.)
+#[test]
+fn the_benchmarked_user_models_pass_every_check() {
+    let models: [Box<dyn Brdf>; 3] = [
+        Box::new(UserPhong { exponent: 1000.0 }),
+        Box::new(UserGgx::isotropic(0.3)),
+        Box::new(UserGgx { alpha_x: 0.1, alpha_y: 0.4, isotropic: false }),
+    ];
+    for m in &models {
+        let r = verify::verify_model(m.as_ref(), &CheckName::ALL, &CheckConfig::default());
+        let failed: Vec<String> = r
+            .checks
+            .iter()
+            .filter(|c| !c.passed)
+            .map(|c| format!("{:?}: {}", c.name, c.summary))
+            .collect();
+        assert!(r.passed, "{}: {failed:?}", m.name());
+    }
+}

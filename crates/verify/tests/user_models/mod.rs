@@ -68,8 +68,14 @@ impl Brdf for UserGgx {
         if wi.z <= 0.0 || wo.z <= 0.0 {
             return Rgb::ZERO;
         }
-        let h = (wi + wo).normalize();
         let g2 = 1.0 / (1.0 + self.lambda(wi) + self.lambda(wo));
+        // A direction so close to the horizon that Λ overflows is masked entirely: f = 0 there,
+        // where D G2 / (4 cos θi cos θo) would be 0/0 (the fix `verify`'s grazing pairs ask of
+        // the textbook formula).
+        if g2 == 0.0 {
+            return Rgb::ZERO;
+        }
+        let h = (wi + wo).normalize();
         Rgb::splat(self.d(h) * g2 / (4.0 * wi.z * wo.z))
     }
 
@@ -100,13 +106,18 @@ impl Brdf for UserGgx {
         if wi.z <= 0.0 || wo.z <= 0.0 {
             return 0.0;
         }
+        // wo masked entirely (Λ overflowed at a grazing wo): no visible normal.
+        let g1 = self.g1(wo);
+        if g1 == 0.0 {
+            return 0.0;
+        }
         let h = (wi + wo).normalize();
         let wo_h = wo.dot(h);
         if wo_h <= 0.0 {
             return 0.0;
         }
         // D_wo(h) / (4 wo·h) = G1(wo) D(h) / (4 cos θo).
-        self.g1(wo) * self.d(h) / (4.0 * wo.z)
+        g1 * self.d(h) / (4.0 * wo.z)
     }
 
     fn is_isotropic(&self) -> bool {
