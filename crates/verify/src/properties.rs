@@ -91,11 +91,8 @@ pub fn upper_direction() -> impl Strategy<Value = DVec3> {
 /// (5e-324) and 1e-12: closer to the horizon than [`near_horizon`] goes, down to where z², z⁴
 /// and products of cosines underflow.
 pub fn grazing() -> impl Strategy<Value = DVec3> {
-    (-323.3..-12.0f64, 0.0..TAU).prop_map(|(e, phi)| {
-        let z = 10f64.powf(e).max(f64::from_bits(1));
-        let s = (1.0 - z * z).sqrt();
-        DVec3::new(s * phi.cos(), s * phi.sin(), z)
-    })
+    (-323.3..-12.0f64, 0.0..TAU)
+        .prop_map(|(e, phi)| grazing::direction(10f64.powf(e).max(f64::from_bits(1)), phi))
 }
 
 /// A pair (wi, wo) of upper-hemisphere directions.
@@ -240,10 +237,7 @@ pub fn no_nan_at_grazing(model: &dyn Brdf, c: &PropertyConfig) -> Result<(), Str
                 2 => (a, b),
                 // Grazing on opposite sides, the azimuth turned by π as a computed direction
                 // would be (its x and y cancel with a's only to rounding), and exactly.
-                3 => {
-                    let (phi, s) = (a.y.atan2(a.x) + PI, (1.0 - b.z * b.z).sqrt());
-                    (a, DVec3::new(s * phi.cos(), s * phi.sin(), b.z))
-                }
+                3 => (a, grazing::direction(b.z, a.y.atan2(a.x) + PI)),
                 _ => (a, DVec3::new(-a.x, -a.y, b.z)),
             };
             let (f, pdf) = (model.eval(wi, wo), model.pdf(wi, wo));

@@ -26,8 +26,9 @@ const Z: [f64; 12] =
 /// Azimuths of the grazing directions.
 const AZIMUTHS: usize = 6;
 
-/// The unit direction at azimuth φ with the given z.
-fn grazing(z: f64, phi: f64) -> DVec3 {
+/// The unit direction at azimuth φ with the given z (from z itself: through θ = acos z, a z
+/// below 1e-16 would be lost to the rounding of cos θ).
+pub fn direction(z: f64, phi: f64) -> DVec3 {
     let s = (1.0 - z * z).sqrt();
     DVec3::new(s * phi.cos(), s * phi.sin(), z)
 }
@@ -40,7 +41,7 @@ fn azimuth(k: usize) -> f64 {
 /// The grazing directions: 12 z × 6 azimuths (the outgoing directions `sample_weight` draws
 /// at for a NaN).
 pub fn directions() -> Vec<DVec3> {
-    (0..AZIMUTHS).flat_map(|k| Z.iter().map(move |&z| grazing(z, azimuth(k)))).collect()
+    (0..AZIMUTHS).flat_map(|k| Z.iter().map(move |&z| direction(z, azimuth(k)))).collect()
 }
 
 /// The pairs (wi, wo): every grazing direction (12 z × 6 azimuths) with 8 directions of the
@@ -51,14 +52,14 @@ pub fn pairs() -> Vec<(DVec3, DVec3)> {
     for k in 0..AZIMUTHS {
         let phi = azimuth(k);
         for &z in &Z {
-            let g = grazing(z, phi);
+            let g = direction(z, phi);
             for &w in &others {
                 out.push((g, w));
                 out.push((w, g));
             }
             for &z2 in &Z {
-                out.push((g, grazing(z2, phi)));
-                out.push((g, grazing(z2, phi + 0.5 * TAU)));
+                out.push((g, direction(z2, phi)));
+                out.push((g, direction(z2, phi + 0.5 * TAU)));
             }
         }
     }

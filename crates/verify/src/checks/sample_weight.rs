@@ -198,6 +198,9 @@ pub fn check(model: &dyn Brdf, config: &CheckConfig) -> CheckReport {
     wos.extend(config.outgoing_directions(model));
     let n = config.weight_draws;
     let edges = [0.0, 1e-12, 0.5, 1.0 - 1e-12, brdf::warp::ONE_MINUS_EPSILON];
+    // The 25 pairs of these u, drawn at every outgoing direction before the random ones.
+    let edge_us: Vec<DVec2> =
+        edges.iter().flat_map(|&a| edges.iter().map(move |&b| DVec2::new(a, b))).collect();
     // Each direction's draws are reduced where they are made (the largest errors, the
     // invalid count, the first non-finite value, the worst draw): 330 000 draws kept whole
     // took 50 MB, and their allocation a third of the check's time.
@@ -206,8 +209,7 @@ pub fn check(model: &dyn Brdf, config: &CheckConfig) -> CheckReport {
         .enumerate()
         .map(|(k, &wo)| {
             let mut rng = crate::shared::chunk_rng(config.seed, k as u64, 0);
-            let mut us: Vec<DVec2> =
-                edges.iter().flat_map(|&a| edges.iter().map(move |&b| DVec2::new(a, b))).collect();
+            let mut us = edge_us.clone();
             us.extend((0..n).map(|_| DVec2::new(rng.random(), rng.random())));
             let draws = examine_all(model, wo, &us, &config.tolerances);
             DirectionSummary::of(draws, us.len())
@@ -237,8 +239,7 @@ pub fn check(model: &dyn Brdf, config: &CheckConfig) -> CheckReport {
     // Draws at the grazing outgoing directions (z down to 5e-324), for a NaN alone (an
     // infinite weight can be the rounded value there): the 25 edge pairs of u and 39 more.
     let mut rng = crate::shared::chunk_rng(config.seed, u64::MAX, 1);
-    let mut grazing_us: Vec<DVec2> =
-        edges.iter().flat_map(|&a| edges.iter().map(move |&b| DVec2::new(a, b))).collect();
+    let mut grazing_us = edge_us.clone();
     grazing_us.extend((0..GRAZING_RANDOM_DRAWS).map(|_| DVec2::new(rng.random(), rng.random())));
     let grazing_wos = super::grazing::directions();
     let grazing_nan = grazing_wos.par_iter().find_map_first(|&wo| {
