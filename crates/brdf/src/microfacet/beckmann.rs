@@ -27,10 +27,14 @@
 //!   u₀ near 1 below the cut-off x̃ = cot θ, from C's expansion there (a double root:
 //!   1 − C ∝ (cot θ − x̃)²). A step of δ leaves an error of order δ⁴, so the iteration
 //!   stops after a step below 3·10⁻⁵ (relative), leaving ≈ 10⁻¹⁸: the draw is exact to the
-//!   accuracy of erfc (Cody's, from the iteration's own e^{−x̃²}: [`cody_erfc`]; the absolute
+//!   accuracy of erfc (Cody's, from the iteration's own e^{−x̃²}, the [`exp`] kernel's:
+//!   [`cody_erfc`]; the absolute
 //!   error of C stays at its rounding), i.e. the samples' density is D_wo(h) up
 //!   to rounding; `slope_inversion_is_exact_to_rounding` checks C(x̃) = u₀ to 1e-15 over a
 //!   dense grid of (θ, u₀). The slope range [−8, 8] drops a probability of ≈ 1e-29 (erfc(8)).
+//!   The draw is a [`Real`] kernel: four draws iterate together, each lane stopping by its own
+//!   rule and then left as it is, so a batch is the scalar draws bit for bit (the quantile's
+//!   tails, which need a logarithm, lane by lane).
 
 use std::f64::consts::{FRAC_1_PI, FRAC_1_SQRT_2, TAU};
 
@@ -171,12 +175,25 @@ impl Beckmann {
     /// [`Beckmann::visible_slopes`] of this distribution): the same bits.
     #[inline]
     pub fn sample_visible_normal_from(&self, slopes: &VisibleSlopes, u: DVec2) -> DVec3 {
-        let (cos_p, sin_p) = (slopes.cos_p, slopes.sin_p);
-        let sx = slopes.x.invert(u.x);
-        let sy = gaussian_slope(u.y);
-        let x = (cos_p * sx - sin_p * sy) * self.ax;
-        let y = (sin_p * sx + cos_p * sy) * self.ay;
-        DVec3::new(-x, -y, 1.0).normalize()
+        self.visible_normal_lanes(slopes, u.x, u.y).vec()
+    }
+
+    /// [`Beckmann::sample_visible_normal_from`] as a [`Real`] kernel: four draws at once from
+    /// four pairs of uniforms, each lane bit for bit the scalar draw (the slope inversion
+    /// iterates until every lane has stopped, a stopped lane left as it is).
+    #[inline(always)]
+    pub(crate) fn visible_normal_lanes<R: Real>(
+        &self,
+        slopes: &VisibleSlopes,
+        u0: R,
+        u1: R,
+    ) -> V3<R> {
+        let (cos_p, sin_p) = (R::splat(slopes.cos_p), R::splat(slopes.sin_p));
+        let sx = slopes.x.invert(u0);
+        let sy = gaussian_slope(u1);
+        let x = (cos_p * sx - sin_p * sy) * R::splat(self.ax);
+        let y = (sin_p * sx + cos_p * sy) * R::splat(self.ay);
+        V3::new(-x, -y, R::splat(1.0)).normalized()
     }
 
     /// The `u` that [`Beckmann::sample_visible_normal`] maps to `h`.
@@ -210,9 +227,16 @@ fn visible_slope_cdf(cos_t: f64, sin_t: f64, x: f64) -> f64 {
 
 /// The slope ỹ of density exp(−ỹ²)/√π with CDF u: Φ⁻¹(u)/√2, within [−8, 8] (the CDF C at
 /// θ = 0, whose truncation at ±8 moves it by erfc(8) ≈ 1e-29).
-#[inline]
-fn gaussian_slope(u: f64) -> f64 {
-    (normal_quantile(u) * FRAC_1_SQRT_2).clamp(-SLOPE_LIMIT, SLOPE_LIMIT)
+#[inline(always)]
+fn gaussian_slope<R: Real>(u: R) -> R {
+    clamp_slope(normal_quantile(u) * R::splat(FRAC_1_SQRT_2))
+}
+
+/// `x` clamped to [−8, 8] (NaN kept, as `f64::clamp` keeps it).
+#[inline(always)]
+fn clamp_slope<R: Real>(x: R) -> R {
+    let (lo, hi) = (R::splat(-SLOPE_LIMIT), R::splat(SLOPE_LIMIT));
+    R::select(x.lt(lo), lo, R::select(x.gt(hi), hi, x))
 }
 
 /// The visible-normal draw's constants at one `wo` (see [`Beckmann::visible_slopes`]): the
@@ -283,8 +307,8 @@ impl SlopeSetup {
     }
 
     /// C⁻¹(u) (see [`invert_slope_cdf`]).
-    #[inline]
-    fn invert(&self, u: f64) -> f64 {
+    #[inline(always)]
+    fn invert<R: Real>(&self, u: R) -> R {
         if self.sin_t == 0.0 {
             return gaussian_slope(u);
         }
@@ -293,23 +317,27 @@ impl SlopeSetup {
 
     /// The first guess of the inversion (sin θ > 0) and the target `u · N(hi)` of C's
     /// numerator N.
-    #[inline]
-    fn guess(&self, u: f64) -> (f64, f64) {
-        let (hi, norm, edge) = (self.hi, self.norm, self.edge);
+    #[inline(always)]
+    fn guess<R: Real>(&self, u: R) -> (R, R) {
+        let (one, hi, norm, edge) =
+            (R::splat(1.0), R::splat(self.hi), R::splat(self.norm), self.edge);
         let target = u * norm;
-        let p = 2.0 * target / (self.b + (self.b2 - self.k16 * target).max(0.0).sqrt());
-        let x = normal_quantile(p.min(0.5 * self.top)) * FRAC_1_SQRT_2;
+        let root = (R::splat(self.b2) - R::splat(self.k16) * target).max0().sqrt();
+        let p = R::splat(2.0) * target / (R::splat(self.b) + root);
+        // min(p, top/2), with f64::min's choice of the number over a NaN p.
+        let cap = R::splat(0.5 * self.top);
+        let x = normal_quantile(R::select(p.lt(cap), p, cap)) * R::splat(FRAC_1_SQRT_2);
         if self.cut && edge > 0.0 {
-            let w = ((1.0 - u) * norm / edge).sqrt();
-            let w = w / (1.0 + self.four_thirds_hi * w).sqrt();
+            let w = ((one - u) * norm / R::splat(edge)).sqrt();
+            let w = w / (one + R::splat(self.four_thirds_hi) * w).sqrt();
             // The expansion where it holds (w small), or where the quadratic's guess sits at
             // the cut-off (the edge term 4p(1 − p) underestimates e^{−x̃²} there, so p comes
             // out too large) and the iteration would crawl along the flat end of C: hi − w,
             // to the left of the root (the truncated expansion overestimates w), where C's
             // slope is not small.
-            if w * self.one_plus_hi < 0.05 || (hi - x < 0.25 * w && hi - w > -SLOPE_LIMIT) {
-                return (hi - w, target);
-            }
+            let small = (w * R::splat(self.one_plus_hi)).lt(R::splat(0.05));
+            let flat = R::and((hi - x).lt(R::splat(0.25) * w), (hi - w).gt(R::splat(-SLOPE_LIMIT)));
+            return (R::select(R::or(small, flat), hi - w, x), target);
         }
         (x, target)
     }
@@ -345,52 +373,57 @@ fn visible_slope_x(cos_t: f64, sin_t: f64, u: f64) -> f64 {
 /// is of order 10⁻¹⁸ (a bisection step never ends it). Most draws take two evaluations of C.
 ///
 /// This is the case sin θ > 0, from the setup at θ ([`SlopeSetup`]).
-#[inline]
-fn invert_slope_cdf(setup: &SlopeSetup, u: f64) -> f64 {
-    let (cos_t, sin_t) = (setup.cos_t, setup.sin_t);
-    let (mut lo, mut hi) = (-SLOPE_LIMIT, setup.hi);
+///
+/// A [`Real`] kernel: the lanes iterate together until each has stopped (by its own rule, at
+/// its own step), a stopped lane's values kept, so each lane is the scalar iteration.
+#[inline(always)]
+fn invert_slope_cdf<R: Real>(setup: &SlopeSetup, u: R) -> R {
+    let (cos_t, sin_t) = (R::splat(setup.cos_t), R::splat(setup.sin_t));
+    let (zero, half, limit) = (R::splat(0.0), R::splat(0.5), R::splat(-SLOPE_LIMIT));
+    let (mut lo, mut hi) = (limit, R::splat(setup.hi));
     let (mut x, target) = setup.guess(u);
-    if x <= lo {
-        // C(−8) ≈ 1e-29: u is below it.
-        return lo;
-    }
-    if x.is_nan() || x >= hi {
-        x = 0.5 * (lo + hi);
-    }
+    // C(−8) ≈ 1e-29: a guess at or below −8 means u is below it, and the draw is −8.
+    let below = x.le(lo);
+    let restart = R::or(R::not(x.eq(x)), x.ge(hi));
+    x = R::select(below, lo, R::select(restart, half * (lo + hi), x));
+    let mut done = below;
     for _ in 0..100 {
-        let g = (-x * x).exp();
-        let e = g * FRAC_1_SQRT_PI;
-        let f = cos_t * erfc_with_exp(-x, g) + sin_t * e - target;
-        if f == 0.0 {
+        if R::all(done) {
             break;
         }
-        if f < 0.0 {
-            lo = x;
-        } else {
-            hi = x;
-        }
+        let g = exp(zero - x * x);
+        let e = g * R::splat(FRAC_1_SQRT_PI);
+        let f = cos_t * erfc_with_exp(-x, g) + sin_t * e - target;
+        // f = 0: the root, x stays.
+        let active = R::and(R::not(done), R::not(f.eq(zero)));
+        let left = f.lt(zero);
+        lo = R::select(R::and(active, left), x, lo);
+        hi = R::select(R::and(active, R::not(left)), x, hi);
         // N′, N″, N‴ of the numerator N = cos θ erfc(−x) + sin θ e^{−x²}/√π, all e^{−x²} times
         // a polynomial: N′ = 2e (cos θ − x sin θ), N″ = −2e (2x (cos θ − x sin θ) + sin θ),
         // N‴ = 4e ((2x² − 1)(cos θ − x sin θ) + 2x sin θ), e = e^{−x²}/√π.
+        let (two, six) = (R::splat(2.0), R::splat(6.0));
         let slope = cos_t - x * sin_t;
-        let d1 = 2.0 * e * slope;
-        let d2 = -2.0 * e * (2.0 * x * slope + sin_t);
-        let d3 = 4.0 * e * ((2.0 * x * x - 1.0) * slope + 2.0 * x * sin_t);
+        let d1 = two * e * slope;
+        let d2 = -two * e * (two * x * slope + sin_t);
+        let d3 = R::splat(4.0) * e * ((two * x * x - R::splat(1.0)) * slope + two * x * sin_t);
         // Householder's step of order 3 (quartic convergence).
-        let mut next = x - f * (6.0 * d1 * d1 - 3.0 * f * d2)
-            / (6.0 * d1 * d1 * d1 - 6.0 * f * d1 * d2 + f * f * d3);
-        let householder = next >= lo && next <= hi;
-        if !householder {
-            next = 0.5 * (lo + hi);
-        }
-        let step = (next - x).abs();
-        x = next;
-        let scale = x.abs().max(1.0);
+        let step = f * (six * d1 * d1 - R::splat(3.0) * f * d2)
+            / (six * d1 * d1 * d1 - six * f * d1 * d2 + f * f * d3);
+        let next = x - step;
+        let householder = R::and(next.ge(lo), next.le(hi));
+        let next = R::select(householder, next, half * (lo + hi));
+        let moved = (next - x).abs();
+        let scale = next.abs();
+        let scale = R::select(scale.gt(R::splat(1.0)), scale, R::splat(1.0));
+        x = R::select(active, next, x);
         // A step of δ leaves an error of order δ⁴ (times a constant of order one on the slopes'
         // range): one of 3·10⁻⁵ or less leaves ≈ 10⁻¹⁸ and is the last.
-        if (householder && step <= 3e-5 * scale) || hi - lo <= 1e-15 * scale {
-            break;
-        }
+        let converged = R::or(
+            R::and(householder, moved.le(R::splat(3e-5) * scale)),
+            (hi - lo).le(R::splat(1e-15) * scale),
+        );
+        done = R::or(done, R::or(R::not(active), converged));
     }
     x
 }

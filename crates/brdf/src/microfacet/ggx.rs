@@ -24,7 +24,7 @@ use glam::{DVec2, DVec3};
 
 use crate::geometry::azimuth;
 use crate::microfacet::ggx_kernel::{GgxDraw, GgxKernel};
-use crate::simd::V3;
+use crate::simd::{Real, V3};
 use crate::warp::{invert_visible_hemisphere, invert_visible_hemisphere_cap};
 
 /// The anisotropic GGX distribution with widths `alpha_x`, `alpha_y` (> 0, validated by
@@ -94,7 +94,14 @@ impl Ggx {
     /// The normal of [`GgxKernel::draw_normal`], the same map as the model's `sample`.
     #[inline]
     fn draw(&self, draw: GgxDraw, wo: DVec3, u: DVec2) -> DVec3 {
-        self.kernel.draw_normal(draw, V3::of(wo), u.x, u.y).0.vec().normalize()
+        self.draw_lanes(draw, V3::of(wo), u.x, u.y).vec()
+    }
+
+    /// [`Ggx::draw`] as a [`Real`] kernel (the unit normal; a lane is bit for bit the scalar
+    /// draw).
+    #[inline(always)]
+    pub(crate) fn draw_lanes<R: Real>(&self, draw: GgxDraw, wo: V3<R>, u0: R, u1: R) -> V3<R> {
+        self.kernel.draw_normal(draw, wo, u0, u1).0.normalized()
     }
 
     /// The `u` that [`Ggx::sample_normal`] maps to `h`.

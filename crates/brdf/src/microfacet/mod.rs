@@ -40,6 +40,7 @@ pub use ndf::{Alpha, Distribution, Masking, Ndf, VisibleNormalSampler};
 
 use glam::{DVec2, DVec3};
 
+use crate::batch::{DirectionDraws, Uniforms};
 use crate::sampler::DirectionSampler;
 use crate::{BrdfError, LobeHint};
 
@@ -87,6 +88,16 @@ pub trait MicrofacetDistribution: Send + Sync {
     /// [`MicrofacetDistribution::visible_normal_pdf`]; `None` when `wo_z ≤ 0`.
     fn sample_visible_normal(&self, wo: DVec3, u: DVec2) -> Option<DVec3>;
 
+    /// [`MicrofacetDistribution::sample_visible_normal`] for each pair of `u` at one `wo`:
+    /// element `i` is bit for bit the scalar draw (the default loops over it; the built-in
+    /// models draw four lanes at a time).
+    fn sample_visible_normals_many(&self, wo: DVec3, u: &Uniforms, out: &mut DirectionDraws) {
+        out.resize(u.len());
+        for i in 0..u.len() {
+            out.set(i, self.sample_visible_normal(wo, u.get(i)));
+        }
+    }
+
     /// The same distribution family with other widths (the verifier checks D's normalization
     /// over a grid of α), with this one's masking and sampler.
     fn with_alpha(
@@ -132,6 +143,10 @@ impl DirectionSampler for VisibleNormals<'_> {
 
     fn pdf(&self, h: DVec3) -> f64 {
         self.microfacets.visible_normal_pdf(self.wo, h)
+    }
+
+    fn sample_many(&self, u: &Uniforms, out: &mut DirectionDraws) {
+        self.microfacets.sample_visible_normals_many(self.wo, u, out)
     }
 
     fn lobe(&self) -> Option<LobeHint> {

@@ -5,9 +5,11 @@
 use glam::{DVec2, DVec3};
 use serde::{Deserialize, Serialize};
 
+use super::ggx_kernel::GgxDraw;
 use super::{Beckmann, Ggx};
 use crate::BrdfError;
-use crate::simd::Real;
+use crate::batch::{Directions, Uniforms};
+use crate::simd::{LANES, Real, V3, f64x4, load, store};
 
 /// The family of the distribution of normals, as written in a spec.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -267,6 +269,32 @@ impl Ndf {
         }
     }
 
+    /// [`Ndf::sample_visible_normal`] for each pair of `u` at one `wo` (`wo_z > 0`), four
+    /// lanes at a time, what depends on `wo` alone computed once: element `i` is bit for bit
+    /// `sample_visible_normal(sampler, wo, u[i])`.
+    pub fn sample_visible_normals_many(
+        &self,
+        sampler: VisibleNormalSampler,
+        wo: DVec3,
+        u: &Uniforms,
+        out: &mut Directions,
+    ) {
+        match self {
+            Ndf::Beckmann(b) => {
+                let slopes = b.visible_slopes(wo);
+                draw_quads(u, out, |u0, u1| b.visible_normal_lanes(&slopes, u0, u1));
+            }
+            Ndf::Ggx(g) => {
+                let draw = match sampler {
+                    VisibleNormalSampler::SphericalCap => GgxDraw::Cap,
+                    _ => GgxDraw::Heitz,
+                };
+                let wo = V3::splat(wo);
+                draw_quads(u, out, |u0, u1| g.draw_lanes(draw, wo, u0, u1));
+            }
+        }
+    }
+
     /// The `u` that [`Ndf::sample_visible_normal`] maps to `h`.
     pub fn invert_visible_normal(
         &self,
@@ -323,5 +351,17 @@ impl Ndf {
                 crate::Elongation::of_slopes(wo, k * x, k * y)
             }
         }
+    }
+}
+
+/// `out[i] = draw(u[i])`, four pairs of uniforms at a time (a short tail padded with ½).
+#[inline(always)]
+fn draw_quads(u: &Uniforms, out: &mut Directions, draw: impl Fn(f64x4, f64x4) -> V3<f64x4>) {
+    out.resize(u.len());
+    for i in (0..u.len()).step_by(LANES) {
+        let h = draw(load(&u.u0, i, 0.5), load(&u.u1, i, 0.5));
+        store(&mut out.x, i, h.x);
+        store(&mut out.y, i, h.y);
+        store(&mut out.z, i, h.z);
     }
 }

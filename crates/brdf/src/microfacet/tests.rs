@@ -2,7 +2,7 @@
 //! test: normalization and the projected-area identity by a midpoint rule, every sampler's
 //! density by a finite-difference Jacobian of its map, and the inverses.
 
-use std::f64::consts::{PI, TAU};
+use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
 use glam::{DVec2, DVec3};
 
@@ -125,6 +125,68 @@ fn visible_normal_samplers_have_density_d_wo_and_invert() {
     assert!(!ggx.supports(VisibleNormalSampler::HeitzDeon2014));
     let beckmann = Ndf::new("test", Distribution::Beckmann, 0.5, 0.5).unwrap();
     assert!(!beckmann.supports(VisibleNormalSampler::SphericalCap));
+}
+
+/// The batch of visible normals is the scalar draw bit for bit, for every distribution and
+/// sampler, at the pole, mid-hemisphere and grazing `wo`, over uniforms that mix lanes that
+/// stop at different iterations of Beckmann's slope inversion (the ends of [0, 1), values
+/// near the cut-off); and through a model's [`VisibleNormals`] sampler, below the horizon too.
+#[test]
+fn visible_normal_batches_are_the_scalar_draws() {
+    let mut u: crate::batch::Uniforms = (0..1023)
+        .map(|i| {
+            let i = i as f64;
+            DVec2::new((0.5 + i * 0.754_877_666_246_692_7).fract(), (i * 0.569_840_29).fract())
+        })
+        .collect();
+    for p in [(0.0, 0.0), (1e-300, 0.5), (1.0 - f64::EPSILON / 2.0, 0.3), (0.999_999, 1e-12)] {
+        u.push(DVec2::new(p.0, p.1));
+    }
+    let mut out = crate::batch::Directions::default();
+    let mut compared = 0;
+    for n in ndfs() {
+        let samplers: &[VisibleNormalSampler] = match n {
+            Ndf::Ggx(_) => &[VisibleNormalSampler::Heitz2018, VisibleNormalSampler::SphericalCap],
+            Ndf::Beckmann(_) => &[VisibleNormalSampler::HeitzDeon2014],
+        };
+        for &s in samplers {
+            for (t, p) in [(0.0, 0.0), (0.6, 0.4), (1.2, 2.5), (FRAC_PI_2 - 1e-6, 5.0)] {
+                let wo = spherical_direction(t, p);
+                n.sample_visible_normals_many(s, wo, &u, &mut out);
+                assert_eq!(out.len(), u.len());
+                for i in 0..u.len() {
+                    let scalar = n.sample_visible_normal(s, wo, u.get(i)).to_array();
+                    let batch = out.get(i).to_array();
+                    assert_eq!(
+                        batch.map(f64::to_bits),
+                        scalar.map(f64::to_bits),
+                        "{} {s:?} θo = {t}, u = {}",
+                        n.describe(),
+                        u.get(i)
+                    );
+                    compared += 1;
+                }
+            }
+        }
+    }
+    assert_eq!(compared, 15 * 4 * 1027);
+    let model = crate::models::Microfacet::new(
+        Distribution::Beckmann,
+        Alpha::Anisotropic(0.05, 0.2),
+        Masking::HeightCorrelated,
+        crate::models::Fresnel::One,
+        crate::models::MicrofacetSampling::Vndf,
+    )
+    .unwrap();
+    let mut draws = crate::batch::DirectionDraws::default();
+    for wo in [spherical_direction(0.7, 1.1), spherical_direction(1.9, 0.0)] {
+        let sampler = VisibleNormals { microfacets: &model, wo };
+        sampler.sample_many(&u, &mut draws);
+        for i in 0..u.len() {
+            let scalar = sampler.sample(u.get(i)).map(|h| h.to_array().map(f64::to_bits));
+            assert_eq!(draws.get(i).map(|h| h.to_array().map(f64::to_bits)), scalar, "wo {wo}");
+        }
+    }
 }
 
 /// Closed forms at hand-computable points.

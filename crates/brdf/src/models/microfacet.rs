@@ -12,7 +12,7 @@ use crate::microfacet::{
     VisibleSlopes,
 };
 use crate::models::Fresnel;
-use crate::simd::{LANES, Real, V3, f64x4, load, mask_lanes, store};
+use crate::simd::{LANES, Real, V3, f64x4, load, mask_lanes, store, store_mask};
 use crate::{Brdf, BrdfError, BrdfSample, LobeHint, Rgb};
 
 /// How [`Microfacet`] draws its incident directions, as written in a spec.
@@ -345,7 +345,10 @@ impl Microfacet {
     fn draw_general_at(&self, at: &GeneralAt, u: DVec2) -> Option<(DVec3, DVec3, f64)> {
         let wo = at.wo;
         let h = match &at.slopes {
-            Some((b, slopes)) => b.sample_visible_normal_from(slopes, u),
+            Some((b, slopes)) => {
+                let (wi, h, d, valid) = visible_draw_lanes(b, slopes, V3::of(wo), u.x, u.y);
+                return valid.then(|| (wi.vec(), h.vec(), d));
+            }
             None => match self.sampling {
                 MicrofacetSampling::Ndf => self.ndf.sample_normal(u),
                 _ => self.ndf.sample_visible_normal(self.visible, wo, u),
@@ -362,9 +365,10 @@ impl Microfacet {
         Some((wi, h, self.ndf.d(h)))
     }
 
-    /// [`Brdf::sample_many`] of a Beckmann model: the draws one at a time (the visible slopes'
-    /// inversion iterates), their Λ(wi) four lanes at a time, what depends on `wo` alone
-    /// (Λ(wo), the slopes' setup) once: element `i` is bit for bit `sample(wo, u[i])`.
+    /// [`Brdf::sample_many`] of a Beckmann model: the draws four lanes at a time (by visible
+    /// normals; one at a time by the NDF), their Λ(wi) in lanes, what depends on `wo` alone
+    /// (Λ(wo), the slopes' setup) once, the weights lane by lane: element `i` is bit for bit
+    /// `sample(wo, u[i])`.
     fn beckmann_sample_many(&self, b: &Beckmann, wo: DVec3, u: &Uniforms, out: &mut SampleBatch) {
         let n = u.len();
         out.resize(n);
@@ -376,9 +380,18 @@ impl Microfacet {
         };
         for i in (0..n).step_by(LANES) {
             let end = (i + LANES).min(n);
-            let draws: [_; LANES] = std::array::from_fn(|l| {
-                (i + l < end).then(|| self.draw_general_at(&at, u.get(i + l))).flatten()
-            });
+            let draws: [Option<(DVec3, DVec3, f64)>; LANES] = match &at.slopes {
+                Some((b, slopes)) => {
+                    let (u0, u1) = (load(&u.u0, i, 0.5), load(&u.u1, i, 0.5));
+                    let (wi, h, d, valid) = visible_draw_lanes(b, slopes, V3::splat(wo), u0, u1);
+                    let (wi, h, d) = (lanes_of(wi), lanes_of(h), d.to_array());
+                    let valid = mask_lanes(valid);
+                    std::array::from_fn(|l| valid[l].then(|| (wi[l], h[l], d[l])))
+                }
+                None => std::array::from_fn(|l| {
+                    (i + l < end).then(|| self.draw_general_at(&at, u.get(i + l))).flatten()
+                }),
+            };
             // A failed draw's lane holds the pole (Λ = 0, and unused).
             let wi = draws.map(|d| d.map_or(DVec3::Z, |d| d.0));
             let lanes = V3::new(
@@ -396,17 +409,29 @@ impl Microfacet {
     }
 
     /// [`Brdf::sample_directions_many`] of a Beckmann model sampled by visible normals: the
-    /// draws of [`Microfacet::sample_general_at`] and their validity (the density positive and
-    /// finite) without the weight and its Λ(wi).
+    /// draws of [`Microfacet::sample_general_at`] four lanes at a time and their validity (the
+    /// density positive and finite) without the weight and its Λ(wi).
     fn visible_directions_many(&self, wo: DVec3, u: &Uniforms, out: &mut DirectionDraws) {
-        out.resize(u.len());
-        let at = self.general_at(wo);
-        for i in 0..u.len() {
-            let draw = at.as_ref().and_then(|at| {
-                let (wi, _, d) = self.draw_general_at(at, u.get(i))?;
-                visible_pdf(d, at).map(|_| wi)
-            });
-            out.set(i, draw);
+        let n = u.len();
+        out.resize(n);
+        let Some((at, (b, slopes))) = self.general_at(wo).and_then(|at| at.slopes.map(|s| (at, s)))
+        else {
+            for i in 0..n {
+                out.set(i, None);
+            }
+            return;
+        };
+        let (zero, den) = (f64x4::ZERO, f64x4::splat(at.vndf_den));
+        for i in (0..n).step_by(LANES) {
+            let (u0, u1) = (load(&u.u0, i, 0.5), load(&u.u1, i, 0.5));
+            let (wi, _, d, valid) = visible_draw_lanes(&b, &slopes, V3::splat(wo), u0, u1);
+            // The density's test of `visible_pdf`: positive and finite.
+            let pdf = d / den;
+            let valid = valid & pdf.simd_gt(zero) & pdf.simd_lt(f64x4::splat(f64::INFINITY));
+            store(&mut out.w.x, i, valid.select(wi.x, zero));
+            store(&mut out.w.y, i, valid.select(wi.y, zero));
+            store(&mut out.w.z, i, valid.select(wi.z, zero));
+            store_mask(&mut out.valid, i, valid);
         }
     }
 
@@ -432,6 +457,36 @@ struct GeneralAt {
     vndf_den: f64,
     /// The distribution and its visible slopes' setup at `wo` (visible-normal sampling).
     slopes: Option<(Beckmann, VisibleSlopes)>,
+}
+
+/// A Beckmann draw by visible normals at `wo` as a [`Real`] kernel: wi (h reflected), h' =
+/// normalize(wi + wo), D(h') and whether wi is above the horizon and h faces `wo` (the test of
+/// [`Microfacet::draw_general_at`], which calls it with `f64`).
+#[inline(always)]
+fn visible_draw_lanes<R: Real>(
+    b: &Beckmann,
+    slopes: &VisibleSlopes,
+    wo: V3<R>,
+    u0: R,
+    u1: R,
+) -> (V3<R>, V3<R>, R, R::Mask) {
+    let zero = R::splat(0.0);
+    let h = b.visible_normal_lanes(slopes, u0, u1);
+    let c = wo.dot(h);
+    let wi = h.scale_sub(R::splat(2.0) * c, wo);
+    let valid = R::not(R::or(wi.z.le(zero), c.le(zero)));
+    // The density, value and weight at h' = normalize(wi + wo), as `pdf` and `eval`
+    // compute them: at grazing wo the drawn h and h' differ by rounding amplified by
+    // 1/(wo·h), and the sample must agree with `pdf(wi, wo)`.
+    let h = (wi + wo).normalized();
+    (wi, h, b.d_lanes(h), valid)
+}
+
+/// The four directions of a lane vector.
+#[inline(always)]
+fn lanes_of(v: V3<f64x4>) -> [DVec3; LANES] {
+    let (x, y, z) = (v.x.to_array(), v.y.to_array(), v.z.to_array());
+    std::array::from_fn(|l| DVec3::new(x[l], y[l], z[l]))
 }
 
 /// 4 (1 + Λ(wo)) cos θo, the visible-normal density's denominator (Heitz 2014, eq. 38:
@@ -644,6 +699,17 @@ impl MicrofacetDistribution for Microfacet {
 
     fn sample_visible_normal(&self, wo: DVec3, u: DVec2) -> Option<DVec3> {
         (wo.z > 0.0).then(|| self.ndf.sample_visible_normal(self.visible, wo, u))
+    }
+
+    /// Four lanes at a time ([`Ndf::sample_visible_normals_many`]); all `None` for `wo_z ≤ 0`.
+    fn sample_visible_normals_many(&self, wo: DVec3, u: &Uniforms, out: &mut DirectionDraws) {
+        out.resize(u.len());
+        if wo.z > 0.0 {
+            self.ndf.sample_visible_normals_many(self.visible, wo, u, &mut out.w);
+            out.valid.fill(true);
+        } else {
+            (0..u.len()).for_each(|i| out.set(i, None));
+        }
     }
 
     fn with_alpha(

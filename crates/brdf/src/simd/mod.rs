@@ -78,6 +78,8 @@ pub trait Real:
     fn and(a: Self::Mask, b: Self::Mask) -> Self::Mask;
     /// Either mask.
     fn or(a: Self::Mask, b: Self::Mask) -> Self::Mask;
+    /// The mask's complement.
+    fn not(m: Self::Mask) -> Self::Mask;
     /// Per lane, `a` where `m` holds and `b` elsewhere.
     fn select(m: Self::Mask, a: Self, b: Self) -> Self;
     /// 2ᵏ for an integer-valued `k` in [−1022, 1023] (built from the exponent bits).
@@ -168,6 +170,10 @@ impl Real for f64 {
         a | b
     }
     #[inline(always)]
+    fn not(m: bool) -> bool {
+        !m
+    }
+    #[inline(always)]
     fn select(m: bool, a: Self, b: Self) -> Self {
         if m { a } else { b }
     }
@@ -254,6 +260,10 @@ impl Real for f64x4 {
     #[inline(always)]
     fn or(a: f64x4, b: f64x4) -> f64x4 {
         a | b
+    }
+    #[inline(always)]
+    fn not(m: f64x4) -> f64x4 {
+        !m
     }
     #[inline(always)]
     fn select(m: f64x4, a: Self, b: Self) -> Self {

@@ -16,6 +16,7 @@
 //! [`StretchedVisibleNormals`] (its draws are the directions T(h), its pdf p_T), on the chart
 //! its broad hint chooses (equal-area) unless the configuration names one.
 
+use brdf::batch::{DirectionDraws, Uniforms};
 use brdf::microfacet::{MicrofacetDistribution, VisibleNormals};
 use brdf::sampler::DirectionSampler;
 use brdf::{Brdf, LobeHint};
@@ -53,7 +54,19 @@ impl DirectionSampler for StretchedVisibleNormals<'_> {
     fn sample(&self, u: DVec2) -> Option<DVec3> {
         let (ax, ay) = self.widths();
         let h = self.0.sample(u)?;
-        Some(DVec3::new(h.x / ax, h.y / ay, h.z).normalize())
+        Some(stretched(h, ax, ay))
+    }
+
+    /// The model's batch of visible normals, each valid one stretched as [`Self::sample`] does
+    /// (the same bits).
+    fn sample_many(&self, u: &Uniforms, out: &mut DirectionDraws) {
+        let (ax, ay) = self.widths();
+        self.0.sample_many(u, out);
+        for i in 0..out.len() {
+            if out.valid[i] {
+                out.w.set(i, stretched(out.w.get(i), ax, ay));
+            }
+        }
     }
 
     fn pdf(&self, w: DVec3) -> f64 {
@@ -69,6 +82,12 @@ impl DirectionSampler for StretchedVisibleNormals<'_> {
     fn lobe(&self) -> Option<LobeHint> {
         Some(LobeHint::round(DVec3::Z, std::f64::consts::FRAC_PI_4))
     }
+}
+
+/// T(h) = normalize(hx/αx, hy/αy, hz).
+#[inline]
+fn stretched(h: DVec3, ax: f64, ay: f64) -> DVec3 {
+    DVec3::new(h.x / ax, h.y / ay, h.z).normalize()
 }
 
 /// ∫ D_wo(h) dωh of the claimed visible-normal density (the model's
@@ -244,5 +263,28 @@ mod tests {
         let wo = brdf::geometry::spherical_direction(1.0, 0.0);
         let total = visible_normal_total(&low, wo, &config).unwrap();
         assert!((total.value - 0.98).abs() <= total.error_estimate, "{total:?}");
+    }
+
+    /// The stretched sampler's batch is its scalar draws bit for bit (the batch of the model's
+    /// visible normals, stretched one by one), for GGX and Beckmann, above and below the
+    /// horizon.
+    #[test]
+    fn the_stretched_batch_is_the_scalar_draws() {
+        let u: brdf::batch::Uniforms = (0..1001)
+            .map(|i| DVec2::new((i as f64 * 0.754_877_67).fract(), (i as f64 * 0.569_84).fract()))
+            .collect();
+        let mut out = DirectionDraws::default();
+        for distribution in [Distribution::Ggx, Distribution::Beckmann] {
+            let m = microfacet(distribution, Alpha::Anisotropic(0.05, 0.2));
+            for wo in [brdf::geometry::spherical_direction(1.2, 0.4), -DVec3::Z] {
+                let s = StretchedVisibleNormals(VisibleNormals { microfacets: &m, wo });
+                s.sample_many(&u, &mut out);
+                assert_eq!(out.len(), u.len());
+                for i in 0..u.len() {
+                    let bits = |w: DVec3| w.to_array().map(f64::to_bits);
+                    assert_eq!(out.get(i).map(bits), s.sample(u.get(i)).map(bits), "{wo}");
+                }
+            }
+        }
     }
 }

@@ -128,19 +128,28 @@ fn tail_correction<R: Real>(z: R) -> R {
     z * (num + p[4]) / (den + q[4])
 }
 
-/// erfc(x), given `e` = e^{−x²} (as the caller computed it).
-#[inline]
-pub(super) fn erfc_with_exp(x: f64, e: f64) -> f64 {
+/// erfc(x), given `e` = e^{−x²} (as the caller computed it), as a [`Real`] kernel: the three
+/// intervals of |x| are selections, each rational function evaluated only when some lane lies
+/// in its interval (for `f64`, the branch of the scalar code), so a lane is bit for bit the
+/// scalar value; NaN for NaN.
+#[inline(always)]
+pub(super) fn erfc_with_exp<R: Real>(x: R, e: R) -> R {
+    let (one, small, four) = (R::splat(1.0), R::splat(SMALL), R::splat(4.0));
     let ax = x.abs();
-    if ax <= SMALL {
-        return 1.0 - erf_small(x);
+    let in_small = ax.le(small);
+    if R::all(in_small) {
+        return one - erf_small(x);
     }
-    let r = if ax <= 4.0 {
+    // Beyond 4 (and NaN, which no interval holds).
+    let in_mid = R::and(ax.gt(small), ax.le(four));
+    let mut r = if R::all(in_mid) {
         e * scaled_erfc_mid(ax)
     } else {
-        e * (FRAC_1_SQRT_PI - tail_correction(1.0 / (ax * ax))) / ax
+        let tail = e * (R::splat(FRAC_1_SQRT_PI) - tail_correction(one / (ax * ax))) / ax;
+        if R::any(in_mid) { R::select(in_mid, e * scaled_erfc_mid(ax), tail) } else { tail }
     };
-    if x < 0.0 { 2.0 - r } else { r }
+    r = R::select(x.lt(R::splat(0.0)), R::splat(2.0) - r, r);
+    if R::any(in_small) { R::select(in_small, one - erf_small(x), r) } else { r }
 }
 
 /// Smith's Λ for Beckmann as a function of a = cot θ for α = 1 (Heitz 2014, eq. 83),
@@ -200,6 +209,24 @@ mod tests {
             let v = lambda_of_a(f64x4::new([c[0], c[1], c[2], c[3]])).to_array();
             for l in 0..4 {
                 assert_eq!(v[l].to_bits(), lambda_of_a(c[l]).to_bits(), "Λ({})", c[l]);
+            }
+        }
+    }
+
+    /// erfc in lanes is the scalar erfc bit for bit: lanes of one interval and of mixed ones,
+    /// both signs, the interval ends, ±∞ and NaN.
+    #[test]
+    fn erfc_lanes_equal_the_scalar_bit_for_bit() {
+        let mut x: Vec<f64> = (0..8000).map(|i| -8.0 + i as f64 * 0.002).collect();
+        x.extend((0..4000).map(|i| ((i as f64 * 0.618_034).fract() - 0.5) * 12.0));
+        x.extend([0.0, -0.0, 0.46875, -0.46875, 4.0, -4.0, 26.0, f64::INFINITY]);
+        x.extend([f64::NEG_INFINITY, f64::NAN, 0.1, 5.0]);
+        for c in x.chunks_exact(4) {
+            let e: Vec<f64> = c.iter().map(|x| (-x * x).exp()).collect();
+            let lanes = f64x4::new([c[0], c[1], c[2], c[3]]);
+            let v = erfc_with_exp(lanes, f64x4::new([e[0], e[1], e[2], e[3]])).to_array();
+            for l in 0..4 {
+                assert_eq!(v[l].to_bits(), erfc_with_exp(c[l], e[l]).to_bits(), "erfc({})", c[l]);
             }
         }
     }

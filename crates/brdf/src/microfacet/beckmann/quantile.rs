@@ -12,76 +12,99 @@
 
 use crate::simd::Real;
 
-/// Φ⁻¹(p) for p in (0, 1) (−∞ at 0, +∞ at 1, NaN outside).
-#[inline]
-// The coefficients as Wichura printed them (20 digits), rounded by the compiler.
-#[allow(clippy::excessive_precision)]
-pub(super) fn normal_quantile(p: f64) -> f64 {
-    const A: [f64; 8] = [
-        3.387_132_872_796_366_608,
-        1.331_416_678_917_843_774_5e2,
-        1.971_590_950_306_551_442_7e3,
-        1.373_169_376_550_946_112_5e4,
-        4.592_195_393_154_987_145_7e4,
-        6.726_577_092_700_870_085_3e4,
-        3.343_057_558_358_812_810_5e4,
-        2.509_080_928_730_122_672_7e3,
-    ];
-    const B: [f64; 8] = [
-        1.0,
-        4.231_333_070_160_091_125_2e1,
-        6.871_870_074_920_579_083e2,
-        5.394_196_021_424_751_107_7e3,
-        2.121_379_430_158_659_586_7e4,
-        3.930_789_580_009_271_061e4,
-        2.872_908_573_572_194_267_4e4,
-        5.226_495_278_852_854_561e3,
-    ];
-    const C: [f64; 8] = [
-        1.423_437_110_749_683_577_34,
-        4.630_337_846_156_545_295_9,
-        5.769_497_221_460_691_405_5,
-        3.647_848_324_763_204_605_04,
-        1.270_458_252_452_368_382_58,
-        2.417_807_251_774_506_117_7e-1,
-        2.272_384_498_926_918_458_33e-2,
-        7.745_450_142_783_414_076_4e-4,
-    ];
-    const D: [f64; 8] = [
-        1.0,
-        2.053_191_626_637_758_821_87,
-        1.676_384_830_183_803_849_4,
-        6.897_673_349_851_000_045_5e-1,
-        1.481_039_764_274_800_745_9e-1,
-        1.519_866_656_361_645_719_66e-2,
-        5.475_938_084_995_344_946e-4,
-        1.050_750_071_644_416_843_24e-9,
-    ];
-    const E: [f64; 8] = [
-        6.657_904_643_501_103_777_2,
-        5.463_784_911_164_114_369_9,
-        1.784_826_539_917_291_335_8,
-        2.965_605_718_285_048_912_3e-1,
-        2.653_218_952_657_612_309_3e-2,
-        1.242_660_947_388_078_438_6e-3,
-        2.711_555_568_743_487_578_15e-5,
-        2.010_334_399_292_288_132_65e-7,
-    ];
-    const F: [f64; 8] = [
-        1.0,
-        5.998_322_065_558_879_376_9e-1,
-        1.369_298_809_227_358_053_1e-1,
-        1.487_536_129_085_061_485_25e-2,
-        7.868_691_311_456_132_591e-4,
-        1.846_318_317_510_054_681_8e-5,
-        1.421_511_758_316_445_888_7e-7,
-        2.044_263_103_389_939_785_64e-15,
-    ];
-    let q = p - 0.5;
-    if q.abs() <= 0.425 {
-        let r = 0.180_625 - q * q;
-        return q * estrin7(&A, r) / estrin7(&B, r);
+/// Φ⁻¹(p) for p in (0, 1) (−∞ at 0, +∞ at 1, NaN outside), as a [`Real`] kernel: the centre
+/// (|p − ½| ≤ 0.425) in lanes, the tails, which need a logarithm, lane by lane by
+/// [`tail_quantile`] and only for the lanes in them, so a lane is bit for bit the scalar value.
+#[inline(always)]
+pub(super) fn normal_quantile<R: Real>(p: R) -> R {
+    let q = p - R::splat(0.5);
+    let central = q.abs().le(R::splat(0.425));
+    let mut v = R::splat(0.0);
+    if R::any(central) {
+        let r = R::splat(0.180_625) - q * q;
+        v = q * estrin7(&A, r) / estrin7(&B, r);
     }
+    if !R::all(central) {
+        let tails = p.map(|p| if (p - 0.5).abs() <= 0.425 { 0.0 } else { tail_quantile(p) });
+        v = R::select(central, v, tails);
+    }
+    v
+}
+
+// The coefficients as Wichura printed them (20 digits), rounded by the compiler: A/B of the
+// centre, C/D of the tails up to r = 5, E/F beyond.
+#[allow(clippy::excessive_precision)]
+const A: [f64; 8] = [
+    3.387_132_872_796_366_608,
+    1.331_416_678_917_843_774_5e2,
+    1.971_590_950_306_551_442_7e3,
+    1.373_169_376_550_946_112_5e4,
+    4.592_195_393_154_987_145_7e4,
+    6.726_577_092_700_870_085_3e4,
+    3.343_057_558_358_812_810_5e4,
+    2.509_080_928_730_122_672_7e3,
+];
+#[allow(clippy::excessive_precision)]
+const B: [f64; 8] = [
+    1.0,
+    4.231_333_070_160_091_125_2e1,
+    6.871_870_074_920_579_083e2,
+    5.394_196_021_424_751_107_7e3,
+    2.121_379_430_158_659_586_7e4,
+    3.930_789_580_009_271_061e4,
+    2.872_908_573_572_194_267_4e4,
+    5.226_495_278_852_854_561e3,
+];
+#[allow(clippy::excessive_precision)]
+const C: [f64; 8] = [
+    1.423_437_110_749_683_577_34,
+    4.630_337_846_156_545_295_9,
+    5.769_497_221_460_691_405_5,
+    3.647_848_324_763_204_605_04,
+    1.270_458_252_452_368_382_58,
+    2.417_807_251_774_506_117_7e-1,
+    2.272_384_498_926_918_458_33e-2,
+    7.745_450_142_783_414_076_4e-4,
+];
+#[allow(clippy::excessive_precision)]
+const D: [f64; 8] = [
+    1.0,
+    2.053_191_626_637_758_821_87,
+    1.676_384_830_183_803_849_4,
+    6.897_673_349_851_000_045_5e-1,
+    1.481_039_764_274_800_745_9e-1,
+    1.519_866_656_361_645_719_66e-2,
+    5.475_938_084_995_344_946e-4,
+    1.050_750_071_644_416_843_24e-9,
+];
+#[allow(clippy::excessive_precision)]
+const E: [f64; 8] = [
+    6.657_904_643_501_103_777_2,
+    5.463_784_911_164_114_369_9,
+    1.784_826_539_917_291_335_8,
+    2.965_605_718_285_048_912_3e-1,
+    2.653_218_952_657_612_309_3e-2,
+    1.242_660_947_388_078_438_6e-3,
+    2.711_555_568_743_487_578_15e-5,
+    2.010_334_399_292_288_132_65e-7,
+];
+#[allow(clippy::excessive_precision)]
+const F: [f64; 8] = [
+    1.0,
+    5.998_322_065_558_879_376_9e-1,
+    1.369_298_809_227_358_053_1e-1,
+    1.487_536_129_085_061_485_25e-2,
+    7.868_691_311_456_132_591e-4,
+    1.846_318_317_510_054_681_8e-5,
+    1.421_511_758_316_445_888_7e-7,
+    2.044_263_103_389_939_785_64e-15,
+];
+
+/// Φ⁻¹(p) for |p − ½| > 0.425 (and p = 0, 1 or NaN): Wichura's two rational functions in
+/// r = √(−ln min(p, 1 − p)).
+#[inline(never)]
+fn tail_quantile(p: f64) -> f64 {
+    let q = p - 0.5;
     // 1 − p is exact for p ≥ ½ (Sterbenz).
     let tail = if q < 0.0 { p } else { 1.0 - p };
     if tail.is_nan() || tail <= 0.0 {
@@ -100,7 +123,8 @@ pub(super) fn normal_quantile(p: f64) -> f64 {
 /// c₀ + c₁ x + … + c₇ x⁷ by Estrin's scheme (pairs, then x², then x⁴: a chain of three
 /// multiply–adds where Horner's rule has seven; the coefficients are positive or the terms
 /// small, so the order of the sum does not matter to the accuracy stated above, which was
-/// measured with this scheme). A [`Real`] kernel: Beckmann's Λ runs it in lanes. A [`Real`] kernel: Beckmann's Λ runs it in lanes.
+/// measured with this scheme). A [`Real`] kernel: Beckmann's Λ and the quantile's centre run it
+/// in lanes.
 #[inline(always)]
 pub(super) fn estrin7<R: Real>(c: &[f64; 8], x: R) -> R {
     let x2 = x * x;
@@ -141,6 +165,21 @@ mod tests {
         assert_eq!(normal_quantile(0.5), 0.0);
         assert_eq!(normal_quantile(0.0), f64::NEG_INFINITY);
         assert_eq!(normal_quantile(1.0), f64::INFINITY);
+    }
+
+    /// Φ⁻¹ in lanes is the scalar Φ⁻¹ bit for bit: lanes all in the centre, all in a tail and
+    /// mixed, the interval ends, 0, 1 and NaN.
+    #[test]
+    fn quantile_lanes_equal_the_scalar_bit_for_bit() {
+        let mut p: Vec<f64> = (0..8000).map(|i| (i as f64 + 0.5) / 8000.0).collect();
+        p.extend((0..4000).map(|i| (i as f64 * 0.618_034).fract()));
+        p.extend([0.075, 0.925, 0.5, 1e-300, 0.0, 1.0, f64::NAN, 1.0 - 1e-16]);
+        for c in p.chunks_exact(4) {
+            let v = normal_quantile(crate::simd::f64x4::new([c[0], c[1], c[2], c[3]])).to_array();
+            for l in 0..4 {
+                assert_eq!(v[l].to_bits(), normal_quantile(c[l]).to_bits(), "Φ⁻¹({})", c[l]);
+            }
+        }
     }
 
     /// Φ(Φ⁻¹(p)) = p with Φ(x) = erfc(−x/√2)/2 (libm, about an ulp), over p on a dense grid
