@@ -18,7 +18,7 @@
 
 use glam::{DVec2, DVec3};
 
-use crate::batch::{DirectionDraws, Uniforms};
+use crate::batch::{DirectionDraws, Directions, Uniforms};
 use crate::{Brdf, IncidentGrid, LobeHint};
 
 /// Unit directions drawn from explicit uniform numbers `u ∈ [0,1)²`, with the solid-angle
@@ -46,6 +46,14 @@ pub trait DirectionSampler: Send + Sync {
         for i in 0..u.len() {
             out.set(i, self.sample(u.get(i)));
         }
+    }
+
+    /// [`DirectionSampler::pdf`] at every direction of `w`, into `out` (resized): element `i`
+    /// is bit for bit `pdf(w.get(i))`. The default loops over the scalar call; a [`BrdfAt`]
+    /// uses the model's [`Brdf::pdf_many`].
+    fn pdf_many(&self, w: &Directions, out: &mut Vec<f64>) {
+        out.clear();
+        out.extend((0..w.len()).map(|i| self.pdf(w.get(i))));
     }
 
     /// Where the density concentrates, when it has one lobe (tests refine their cells there).
@@ -98,6 +106,10 @@ impl<B: Brdf + ?Sized> DirectionSampler for BrdfAt<'_, B> {
         self.model.pdf(w, self.wo)
     }
 
+    fn pdf_many(&self, w: &Directions, out: &mut Vec<f64>) {
+        self.model.pdf_many(self.wo, w, out);
+    }
+
     /// The model's [`Brdf::sample_directions_many`] (the directions and validity of its
     /// [`Brdf::sample_many`]).
     fn sample_many(&self, u: &Uniforms, out: &mut DirectionDraws) {
@@ -120,6 +132,7 @@ macro_rules! forward_sampler {
             fn sample(&self, u: DVec2) -> Option<DVec3> { (**self).sample(u) }
             fn pdf(&self, w: DVec3) -> f64 { (**self).pdf(w) }
             fn sample_many(&self, u: &Uniforms, out: &mut DirectionDraws) { (**self).sample_many(u, out) }
+            fn pdf_many(&self, w: &Directions, out: &mut Vec<f64>) { (**self).pdf_many(w, out) }
             fn lobe(&self) -> Option<LobeHint> { (**self).lobe() }
             fn grid(&self) -> Option<IncidentGrid> { (**self).grid() }
         }
@@ -158,6 +171,10 @@ mod tests {
             assert_eq!(many.get(i), Half.sample(us.get(i)), "draw {i}");
         }
         assert_eq!(many.valid.iter().filter(|v| !**v).count(), 4);
+        let w: Directions = (0..7).map(|i| DVec3::new(0.1 * i as f64, 0.0, 1.0)).collect();
+        let mut pdfs = vec![1.0; 3];
+        Half.pdf_many(&w, &mut pdfs);
+        assert_eq!(pdfs, vec![0.0; 7]);
     }
 
     #[test]
@@ -179,7 +196,17 @@ mod tests {
         for i in 0..37 {
             assert_eq!(many.get(i), at.sample(us.get(i)), "draw {i}");
         }
+        // The batch of densities: the model's `pdf_many`, element by element its `pdf`.
+        let w: Directions = (0..37).filter_map(|i| many.get(i)).collect();
+        let mut pdfs = Vec::new();
+        at.pdf_many(&w, &mut pdfs);
+        assert_eq!(pdfs.len(), w.len());
+        for i in 0..w.len() {
+            assert_eq!(pdfs[i].to_bits(), model.pdf(w.get(i), wo).to_bits(), "pdf {i}");
+        }
         let boxed: Box<dyn DirectionSampler> = Box::new(at);
+        boxed.pdf_many(&w, &mut pdfs);
+        assert_eq!(pdfs[3].to_bits(), model.pdf(w.get(3), wo).to_bits());
         boxed.sample_many(&us, &mut many);
         assert_eq!(many.get(5), at.sample(us.get(5)));
         assert_eq!(boxed.pdf(s.wi), model.pdf(s.wi, wo));

@@ -104,13 +104,14 @@ pub fn furnace_albedo_over_normals(
     wo: DVec3,
     config: &IntegrationConfig,
 ) -> Result<Integral, NonFinite> {
+    let g2 = m.g2_at(wo);
     let g = |h: DVec3| {
         let c = wo.dot(h);
         let wi = 2.0 * c * h - wo;
         if c <= 0.0 || wi.z <= 0.0 {
             return 0.0;
         }
-        m.d(h) * m.g2(wi, wo, h) * c
+        m.d(h) * g2(wi, h) * c
     };
     Ok(scaled(integrate_normals(m, Some(wo), g, config)?, 1.0 / wo.z))
 }
@@ -123,12 +124,13 @@ pub fn furnace_albedo(
     wo: DVec3,
     config: &IntegrationConfig,
 ) -> Result<Integral, NonFinite> {
+    let g2 = m.g2_at(wo);
     let g = |wi: DVec3| {
         if wi.z <= 0.0 {
             return 0.0;
         }
         let h = (wi + wo).normalize();
-        m.d(h) * m.g2(wi, wo, h) / (4.0 * wo.z)
+        m.d(h) * g2(wi, h) / (4.0 * wo.z)
     };
     let (x, y) = m.alpha();
     let width = (2.0 * (0.6 * x.min(y)).atan()).min(std::f64::consts::FRAC_PI_2);

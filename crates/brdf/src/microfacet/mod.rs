@@ -76,6 +76,13 @@ pub trait MicrofacetDistribution: Send + Sync {
     /// side of `h`).
     fn g2(&self, wi: DVec3, wo: DVec3, h: DVec3) -> f64;
 
+    /// G2 at a fixed `wo`, what depends on `wo` alone (its Λ) computed once, for integrals
+    /// over wi at one wo (the white furnace): `g2_at(wo)(wi, h)` is `g2(wi, wo, h)` bit for
+    /// bit. The default calls [`MicrofacetDistribution::g2`].
+    fn g2_at<'a>(&'a self, wo: DVec3) -> Box<dyn Fn(DVec3, DVec3) -> f64 + Sync + 'a> {
+        Box::new(move |wi, h| self.g2(wi, wo, h))
+    }
+
     /// The visible-normal density D_wo(h) = G1(wo, h) max(0, wo·h) D(h) / cos θo.
     fn visible_normal_pdf(&self, wo: DVec3, h: DVec3) -> f64 {
         if wo.z <= 0.0 {

@@ -693,6 +693,17 @@ impl MicrofacetDistribution for Microfacet {
         self.masking.g2(self.ndf.lambda(wi), self.ndf.lambda(wo))
     }
 
+    /// Λ(wo) once (for Beckmann an exponential and an erfc per call saved).
+    fn g2_at<'a>(&'a self, wo: DVec3) -> Box<dyn Fn(DVec3, DVec3) -> f64 + Sync + 'a> {
+        let lambda_o = if wo.z > 0.0 { self.ndf.lambda(wo) } else { f64::INFINITY };
+        Box::new(move |wi, h| {
+            if wi.dot(h) <= 0.0 || wo.dot(h) <= 0.0 || wi.z <= 0.0 || wo.z <= 0.0 {
+                return 0.0;
+            }
+            self.masking.g2(self.ndf.lambda(wi), lambda_o)
+        })
+    }
+
     fn visible_normal_pdf(&self, wo: DVec3, h: DVec3) -> f64 {
         self.ndf.visible_normal_pdf(wo, h)
     }
@@ -750,6 +761,24 @@ mod tests {
             }
         }
         v
+    }
+
+    /// G2 at a fixed wo is G2 bit for bit, above and below the horizon and with h facing
+    /// away, for every distribution and masking.
+    #[test]
+    fn g2_at_a_fixed_wo_is_g2() {
+        for m in models() {
+            for wo in [spherical_direction(0.0, 0.0), spherical_direction(1.3, 0.4), -DVec3::Z] {
+                let g2 = m.g2_at(wo);
+                for k in 0..500 {
+                    let wi = spherical_direction(k as f64 * 0.0071, k as f64 * 2.4);
+                    for h in [(wi + wo).normalize(), DVec3::Z, -wi] {
+                        let (a, b) = (g2(wi, h), m.g2(wi, wo, h));
+                        assert_eq!(a.to_bits(), b.to_bits(), "{} {wo} {wi} {h}", m.name());
+                    }
+                }
+            }
+        }
     }
 
     #[test]

@@ -34,6 +34,7 @@ use std::cell::Cell;
 use std::f64::consts::FRAC_PI_2;
 
 use brdf::IncidentGrid;
+use brdf::batch::Directions;
 use brdf::sampler::DirectionSampler;
 use glam::DVec3;
 use rayon::prelude::*;
@@ -220,15 +221,24 @@ fn cell_probability(
 ) -> (Option<f64>, Option<NonFinite>) {
     let bad: Cell<Option<NonFinite>> = Cell::new(None);
     let pdf = |w: DVec3| finite_or_note(sampler.pdf(w), w, &bad);
+    // The sampler's batch (a model's vectorised `pdf_many`), each value as `pdf` takes it.
+    let pdf_batch = |w: &Directions, out: &mut Vec<f64>| {
+        sampler.pdf_many(w, out);
+        for (k, v) in out.iter_mut().enumerate() {
+            *v = finite_or_note(*v, w.get(k), &bad);
+        }
+    };
     let (r, k) = (i / chart.cols(), i % chart.cols());
     let ((t_hi, t_lo), (p0, p1)) = (chart.ring(r), chart.sector(r, k));
     // A 3×3 probe for the scale of the count.
-    let probe: f64 = [0.1, 0.5, 0.9]
+    let nodes: Directions = [0.1, 0.5, 0.9]
         .iter()
         .flat_map(|&a| [0.1, 0.5, 0.9].map(|b| (a, b)))
-        .map(|(a, b)| pdf(chart.direction(t_lo + a * (t_hi - t_lo), p0 + b * (p1 - p0))))
-        .sum::<f64>()
-        / 9.0;
+        .map(|(a, b)| chart.direction(t_lo + a * (t_hi - t_lo), p0 + b * (p1 - p0)))
+        .collect();
+    let mut values = Vec::new();
+    pdf_batch(&nodes, &mut values);
+    let probe: f64 = values.iter().sum::<f64>() / 9.0;
     if probe == 0.0 && skip_empty {
         return (None, bad.get());
     }
@@ -237,7 +247,7 @@ fn cell_probability(
         _ => {
             let rough = n * probe * chart.solid_angle(i);
             let tol = 0.01 * rough.max(1.0).sqrt() / n;
-            tensor_cell(&pdf, chart, t_lo, t_hi, p0, p1, tol)
+            tensor_cell(&pdf_batch, chart, t_lo, t_hi, p0, p1, tol)
                 .unwrap_or_else(|| adaptive_cell(&pdf, chart, t_lo, t_hi, p0, p1, tol))
         }
     };
@@ -259,9 +269,10 @@ fn horizon_breaks(chart: &Chart, p0: f64, p1: f64) -> impl Iterator<Item = f64> 
 /// some node — the rule's nodes include the cell's edges and corners — at 0), and the rule
 /// agrees with its embedded 5 × 5 rule to `tol`; `None` otherwise, for [`adaptive_cell`]. The
 /// lower rule's error bounds the difference on a smooth integrand, so accepting the higher
-/// one is conservative; the adaptive rule starts from these same nodes.
+/// one is conservative; the adaptive rule starts from these same nodes. The pdf is evaluated
+/// at the 81 nodes as one batch, then summed node by node in a fixed order.
 fn tensor_cell(
-    pdf: &dyn Fn(DVec3) -> f64,
+    pdf: &dyn Fn(&Directions, &mut Vec<f64>),
     chart: &Chart,
     t_lo: f64,
     t_hi: f64,
@@ -281,14 +292,22 @@ fn tensor_cell(
     }
     let (th, pc, ph) = (0.5 * (t_hi - t_lo), 0.5 * (p0 + p1), 0.5 * (p1 - p0));
     let (nine, five) = (clenshaw_curtis_9(), clenshaw_curtis_5());
-    let (mut value, mut check) = (0.0, 0.0);
-    for (i, &(x, wx)) in nine.iter().enumerate() {
+    let mut nodes = Directions::default();
+    for &(x, _) in nine {
         // The cell's edges, a relative 1e-12 inside (see `line::inside`).
         let t = (t_mid + th * x).clamp(t_lo + 1e-12 * th, t_hi - 1e-12 * th);
         let s = (1.0 - t * t).max(0.0).sqrt();
-        for (j, &(y, wy)) in nine.iter().enumerate() {
+        for &(y, _) in nine {
             let phi = (pc + ph * y).clamp(p0 + 1e-12 * ph, p1 - 1e-12 * ph);
-            let v = pdf(frame.direction(t, s, phi));
+            nodes.push(frame.direction(t, s, phi));
+        }
+    }
+    let mut values = Vec::new();
+    pdf(&nodes, &mut values);
+    let (mut value, mut check) = (0.0, 0.0);
+    for (i, &(_, wx)) in nine.iter().enumerate() {
+        for (j, &(_, wy)) in nine.iter().enumerate() {
+            let v = values[i * nine.len() + j];
             if v.is_nan() || v <= 0.0 {
                 return None;
             }
@@ -415,6 +434,14 @@ mod tests {
         })
     }
 
+    /// A pointwise pdf as the batch [`tensor_cell`] takes.
+    fn pointwise(f: impl Fn(DVec3) -> f64) -> impl Fn(&Directions, &mut Vec<f64>) {
+        move |w: &Directions, out: &mut Vec<f64>| {
+            out.clear();
+            out.extend((0..w.len()).map(|i| f(w.get(i))));
+        }
+    }
+
     /// Where the tensor rule accepts a cell, it is within the cell's target of the adaptive
     /// rule run a hundred times tighter (a second method): on lobes sharp, anisotropic and cut
     /// by the horizon at grazing `wo`; and it accepts most cells, so the path is exercised.
@@ -441,6 +468,7 @@ mod tests {
             let at = BrdfAt::new(model, spherical_direction(theta, phi));
             let chart = Chart::lobe(at.lobe().unwrap(), 50, 100);
             let pdf = |w: DVec3| at.pdf(w);
+            let batch = |w: &Directions, out: &mut Vec<f64>| at.pdf_many(w, out);
             let (mut accepted, mut with_mass) = (0, 0);
             for (t_lo, t_hi, p0, p1) in cells(&chart) {
                 let reference = adaptive_cell(&pdf, &chart, t_lo, t_hi, p0, p1, 1e-9 / N);
@@ -450,7 +478,7 @@ mod tests {
                     continue;
                 }
                 with_mass += 1;
-                if let Some(v) = tensor_cell(&pdf, &chart, t_lo, t_hi, p0, p1, tol) {
+                if let Some(v) = tensor_cell(&batch, &chart, t_lo, t_hi, p0, p1, tol) {
                     accepted += 1;
                     assert!(
                         (v - reference).abs() <= tol,
@@ -479,8 +507,8 @@ mod tests {
         let normal = DVec3::Z.cross(chart.direction(0.5 * (t_lo + t_hi), p0 + 0.3 * (p1 - p0)));
         let jump = |w: DVec3| if w.dot(normal) < 0.0 { 1.0 } else { 0.25 };
         let tol = 0.01 * (N * 0.001).sqrt() / N;
-        assert_eq!(tensor_cell(&jump, &chart, t_lo, t_hi, p0, p1, tol), None);
-        let smooth = |w: DVec3| 1.0 + w.x;
+        assert_eq!(tensor_cell(&pointwise(jump), &chart, t_lo, t_hi, p0, p1, tol), None);
+        let smooth = pointwise(|w: DVec3| 1.0 + w.x);
         assert!(tensor_cell(&smooth, &chart, t_lo, t_hi, p0, p1, tol).is_some());
         // A lobe chart about an oblique axis: the horizon crosses some of its cells.
         let tilted = LobeHint { axis: spherical_direction(1.2, 0.0), width: 0.3, elongation: None };
