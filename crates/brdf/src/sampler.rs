@@ -201,8 +201,8 @@ mod tests {
         let mut pdfs = Vec::new();
         at.pdf_many(&w, &mut pdfs);
         assert_eq!(pdfs.len(), w.len());
-        for i in 0..w.len() {
-            assert_eq!(pdfs[i].to_bits(), model.pdf(w.get(i), wo).to_bits(), "pdf {i}");
+        for (i, p) in pdfs.iter().enumerate() {
+            assert_eq!(p.to_bits(), model.pdf(w.get(i), wo).to_bits(), "pdf {i}");
         }
         let boxed: Box<dyn DirectionSampler> = Box::new(at);
         boxed.pdf_many(&w, &mut pdfs);
