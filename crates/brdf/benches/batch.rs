@@ -24,7 +24,7 @@ fn uniforms() -> Uniforms {
 }
 
 /// The models of the figures: the spec strings of `docs/performance.md`.
-pub const MODELS: [(&str, &str); 5] = [
+pub const MODELS: [(&str, &str); 6] = [
     ("lambertian", "Lambertian(albedo: 0.8)"),
     ("phong100", "Phong(exponent: 100, normalization: Energy)"),
     ("modified_phong", "ModifiedPhong(diffuse: 0.5, specular: 0.4, exponent: 50)"),
@@ -33,6 +33,7 @@ pub const MODELS: [(&str, &str); 5] = [
         "ggx_aniso_schlick",
         "Microfacet(distribution: GGX, alpha: (0.2, 0.5), fresnel: Schlick(f0: 0.04))",
     ),
+    ("beckmann_aniso", "Microfacet(distribution: Beckmann, alpha: (0.05, 0.2))"),
 ];
 
 fn benches(c: &mut Criterion) {
