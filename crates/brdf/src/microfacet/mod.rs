@@ -105,6 +105,14 @@ pub trait MicrofacetDistribution: Send + Sync {
         }
     }
 
+    /// The elliptical cross-section of the BRDF lobe about the mirror direction of `wo`, when
+    /// the distribution knows one (integrators align their panels with it); `None`, the
+    /// default, for none.
+    fn lobe_elongation(&self, wo: DVec3) -> Option<crate::Elongation> {
+        let _ = wo;
+        None
+    }
+
     /// The same distribution family with other widths (the verifier checks D's normalization
     /// over a grid of α), with this one's masking and sampler.
     fn with_alpha(

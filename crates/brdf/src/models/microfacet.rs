@@ -712,6 +712,12 @@ impl MicrofacetDistribution for Microfacet {
         (wo.z > 0.0).then(|| self.ndf.sample_visible_normal(self.visible, wo, u))
     }
 
+    /// [`Ndf::elongation`]: Beckmann's anisotropic lobes (GGX's heavy tails are not peaked on
+    /// its long axis far from the mirror direction).
+    fn lobe_elongation(&self, wo: DVec3) -> Option<crate::Elongation> {
+        self.ndf.elongation(wo)
+    }
+
     /// Four lanes at a time ([`Ndf::sample_visible_normals_many`]); all `None` for `wo_z ≤ 0`.
     fn sample_visible_normals_many(&self, wo: DVec3, u: &Uniforms, out: &mut DirectionDraws) {
         out.resize(u.len());
