@@ -30,7 +30,7 @@
 //! - **Non-finite values** of the pdf are recorded (the first one, with its direction) and
 //!   make the test fail; they are never integrated as numbers.
 
-use std::cell::Cell;
+use std::cell::{Cell, RefCell};
 use std::f64::consts::FRAC_PI_2;
 
 use brdf::IncidentGrid;
@@ -209,6 +209,13 @@ fn finite_or_note(v: f64, w: DVec3, bad: &Cell<Option<NonFinite>>) -> f64 {
     }
 }
 
+thread_local! {
+    /// The nodes of a cell's probe or tensor rule and the pdf there, reused by the cells a
+    /// thread integrates (a batch per cell: allocating them per cell cost Burley's `sampling`
+    /// a fifth of its time).
+    static SCRATCH: RefCell<(Directions, Vec<f64>)> = RefCell::new(Default::default());
+}
+
 /// ∫ pdf over cell `i` (probability units), or `None` when `skip_empty` and a 3×3 probe finds
 /// the pdf 0 there; and the first non-finite pdf value met.
 fn cell_probability(
@@ -231,14 +238,16 @@ fn cell_probability(
     let (r, k) = (i / chart.cols(), i % chart.cols());
     let ((t_hi, t_lo), (p0, p1)) = (chart.ring(r), chart.sector(r, k));
     // A 3×3 probe for the scale of the count.
-    let nodes: Directions = [0.1, 0.5, 0.9]
-        .iter()
-        .flat_map(|&a| [0.1, 0.5, 0.9].map(|b| (a, b)))
-        .map(|(a, b)| chart.direction(t_lo + a * (t_hi - t_lo), p0 + b * (p1 - p0)))
-        .collect();
-    let mut values = Vec::new();
-    pdf_batch(&nodes, &mut values);
-    let probe: f64 = values.iter().sum::<f64>() / 9.0;
+    let probe = SCRATCH.with_borrow_mut(|(nodes, values)| {
+        nodes.clear();
+        for a in [0.1, 0.5, 0.9] {
+            for b in [0.1, 0.5, 0.9] {
+                nodes.push(chart.direction(t_lo + a * (t_hi - t_lo), p0 + b * (p1 - p0)));
+            }
+        }
+        pdf_batch(nodes, values);
+        values.iter().sum::<f64>() / 9.0
+    });
     if probe == 0.0 && skip_empty {
         return (None, bad.get());
     }
@@ -292,18 +301,32 @@ fn tensor_cell(
     }
     let (th, pc, ph) = (0.5 * (t_hi - t_lo), 0.5 * (p0 + p1), 0.5 * (p1 - p0));
     let (nine, five) = (clenshaw_curtis_9(), clenshaw_curtis_5());
-    let mut nodes = Directions::default();
-    for &(x, _) in nine {
-        // The cell's edges, a relative 1e-12 inside (see `line::inside`).
-        let t = (t_mid + th * x).clamp(t_lo + 1e-12 * th, t_hi - 1e-12 * th);
-        let s = (1.0 - t * t).max(0.0).sqrt();
-        for &(y, _) in nine {
-            let phi = (pc + ph * y).clamp(p0 + 1e-12 * ph, p1 - 1e-12 * ph);
-            nodes.push(frame.direction(t, s, phi));
+    SCRATCH.with_borrow_mut(|(nodes, values)| {
+        nodes.clear();
+        for &(x, _) in nine {
+            // The cell's edges, a relative 1e-12 inside (see `line::inside`).
+            let t = (t_mid + th * x).clamp(t_lo + 1e-12 * th, t_hi - 1e-12 * th);
+            let s = (1.0 - t * t).max(0.0).sqrt();
+            for &(y, _) in nine {
+                let phi = (pc + ph * y).clamp(p0 + 1e-12 * ph, p1 - 1e-12 * ph);
+                nodes.push(frame.direction(t, s, phi));
+            }
         }
-    }
-    let mut values = Vec::new();
-    pdf(&nodes, &mut values);
+        pdf(nodes, values);
+        tensor_sums(values, nine, five, th * ph, tol)
+    })
+}
+
+/// The 9 × 9 rule's value and its embedded 5 × 5 rule's from the pdf at the nodes (row-major
+/// in cos α), scaled by the cell's half-widths' product `scale`: the value when they agree to
+/// `tol` and every value is positive, else `None` (see [`tensor_cell`]).
+fn tensor_sums(
+    values: &[f64],
+    nine: &[(f64, f64)],
+    five: &[(f64, f64)],
+    scale: f64,
+    tol: f64,
+) -> Option<f64> {
     let (mut value, mut check) = (0.0, 0.0);
     for (i, &(_, wx)) in nine.iter().enumerate() {
         for (j, &(_, wy)) in nine.iter().enumerate() {
@@ -317,7 +340,7 @@ fn tensor_cell(
             }
         }
     }
-    let (value, check) = (value * th * ph, check * th * ph);
+    let (value, check) = (value * scale, check * scale);
     ((value - check).abs() <= tol).then_some(value)
 }
 
