@@ -436,7 +436,7 @@ impl Chart {
     /// φ moved into `[phi0, phi0 + 2π)`.
     #[inline]
     fn in_range(&self, phi: f64) -> f64 {
-        let p = self.phi0 + (phi - self.phi0).rem_euclid(TAU);
+        let p = self.phi0 + wrap_turn(phi - self.phi0);
         if p >= self.phi0 + TAU { self.phi0 } else { p }
     }
 
@@ -455,6 +455,23 @@ impl Chart {
     /// grid lines are lines of the chart's coordinates.
     pub(crate) fn is_local(&self) -> bool {
         self.frame.axis == DVec3::Z && self.phi0 == 0.0
+    }
+}
+
+/// `x.rem_euclid(2π)` without its floating-point remainder for x in [−2π, 4π) (the azimuths
+/// of atan2 less an offset in [0, 2π)), where `rem_euclid` computes x, x + 2π (the same
+/// rounded sum) or x − 2π (exact, by Sterbenz's lemma): the same value, and outside that
+/// range `rem_euclid` itself.
+#[inline]
+fn wrap_turn(x: f64) -> f64 {
+    if (0.0..TAU).contains(&x) {
+        x
+    } else if (-TAU..0.0).contains(&x) {
+        x + TAU
+    } else if (TAU..2.0 * TAU).contains(&x) {
+        x - TAU
+    } else {
+        x.rem_euclid(TAU)
     }
 }
 
@@ -615,6 +632,24 @@ fn equal_mass_edges(marginal: &[f64], bins: &[f64], parts: usize) -> Vec<f64> {
 
 #[cfg(test)]
 mod tests {
+
+    /// The wrap without the remainder is `rem_euclid(2π)` over its range, at its ends and
+    /// beyond (the value; −0 and +0 alike, as the sum with the chart's start makes them).
+    #[test]
+    fn wrap_turn_is_rem_euclid() {
+        let mut xs: Vec<f64> =
+            (0..20_000).map(|i| -2.0 * TAU + i as f64 * 6.0 * TAU / 20_000.0).collect();
+        for e in [-TAU, 0.0, TAU, 2.0 * TAU, -2.0 * TAU, 3.0 * TAU] {
+            for k in -3..=3i64 {
+                xs.push(f64::from_bits(e.to_bits().wrapping_add(k as u64)));
+            }
+        }
+        xs.extend([-0.0, 1e300, -1e300, f64::NAN]);
+        for x in xs {
+            let (a, b) = (wrap_turn(x), x.rem_euclid(TAU));
+            assert!(a == b || (a.is_nan() && b.is_nan()), "{x}: {a} vs {b}");
+        }
+    }
     use super::*;
     use brdf::geometry::spherical_direction;
 
