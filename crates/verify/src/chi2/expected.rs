@@ -301,15 +301,18 @@ fn tensor_cell(
     }
     let (th, pc, ph) = (0.5 * (t_hi - t_lo), 0.5 * (p0 + p1), 0.5 * (p1 - p0));
     let (nine, five) = (clenshaw_curtis_9(), clenshaw_curtis_5());
+    // The cell's edges, a relative 1e-12 inside (see `line::inside`); every row has the same
+    // azimuths, so their sines and cosines once.
+    let azimuths: [(f64, f64); 9] = std::array::from_fn(|j| {
+        (pc + ph * nine[j].0).clamp(p0 + 1e-12 * ph, p1 - 1e-12 * ph).sin_cos()
+    });
     SCRATCH.with_borrow_mut(|(nodes, values)| {
         nodes.clear();
         for &(x, _) in nine {
-            // The cell's edges, a relative 1e-12 inside (see `line::inside`).
             let t = (t_mid + th * x).clamp(t_lo + 1e-12 * th, t_hi - 1e-12 * th);
             let s = (1.0 - t * t).max(0.0).sqrt();
-            for &(y, _) in nine {
-                let phi = (pc + ph * y).clamp(p0 + 1e-12 * ph, p1 - 1e-12 * ph);
-                nodes.push(frame.direction(t, s, phi));
+            for &(sp, cp) in &azimuths {
+                nodes.push(frame.direction_at(t, s, sp, cp));
             }
         }
         pdf(nodes, values);

@@ -118,7 +118,14 @@ impl LobeFrame {
     #[inline]
     pub(crate) fn direction(&self, cos_a: f64, sin_a: f64, phi: f64) -> DVec3 {
         let (sp, cp) = phi.sin_cos();
-        cos_a * self.axis + sin_a * (cp * self.s + sp * self.t)
+        self.direction_at(cos_a, sin_a, sp, cp)
+    }
+
+    /// [`LobeFrame::direction`] from `sin φ` and `cos φ` (for rules whose rows share their
+    /// azimuths: the same bits).
+    #[inline]
+    pub(crate) fn direction_at(&self, cos_a: f64, sin_a: f64, sin_p: f64, cos_p: f64) -> DVec3 {
+        cos_a * self.axis + sin_a * (cos_p * self.s + sin_p * self.t)
     }
 
     /// [`LobeFrame::direction`] on the side of the horizon of `region`: a direction whose z
