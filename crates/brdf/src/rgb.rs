@@ -28,51 +28,61 @@ impl Rgb {
     pub const ONE: Rgb = Rgb([1.0; 3]);
 
     /// The triple `(r, g, b)`.
+    #[inline]
     pub const fn new(r: f64, g: f64, b: f64) -> Self {
         Rgb([r, g, b])
     }
 
     /// The same value in every channel.
+    #[inline]
     pub const fn splat(v: f64) -> Self {
         Rgb([v; 3])
     }
 
     /// The largest channel.
+    #[inline]
     pub fn max_channel(self) -> f64 {
         self.0[0].max(self.0[1]).max(self.0[2])
     }
 
     /// The smallest channel.
+    #[inline]
     pub fn min_channel(self) -> f64 {
         self.0[0].min(self.0[1]).min(self.0[2])
     }
 
     /// The mean of the three channels.
+    #[inline]
     pub fn mean(self) -> f64 {
         (self.0[0] + self.0[1] + self.0[2]) / 3.0
     }
 
     /// Relative luminance with the Rec. 709 / sRGB primaries (Y = 0.2126 R + 0.7152 G + 0.0722 B).
+    #[inline]
     pub fn luminance(self) -> f64 {
         0.2126 * self.0[0] + 0.7152 * self.0[1] + 0.0722 * self.0[2]
     }
 
     /// True when every channel is finite (neither NaN nor infinite).
+    #[inline]
     pub fn is_finite(self) -> bool {
         self.0.iter().all(|c| c.is_finite())
     }
 
     /// True when every channel is exactly zero.
+    #[inline]
     pub fn is_black(self) -> bool {
         self.0.iter().all(|&c| c == 0.0)
     }
 
     /// Applies `f` to each channel.
+    #[inline]
     pub fn map(self, f: impl Fn(f64) -> f64) -> Self {
         Rgb([f(self.0[0]), f(self.0[1]), f(self.0[2])])
     }
 
     /// The channels as an array.
+    #[inline]
     pub const fn to_array(self) -> [f64; 3] {
         self.0
     }
@@ -89,12 +99,14 @@ impl fmt::Display for Rgb {
 }
 
 impl From<f64> for Rgb {
+    #[inline]
     fn from(v: f64) -> Self {
         Rgb::splat(v)
     }
 }
 
 impl From<[f64; 3]> for Rgb {
+    #[inline]
     fn from(c: [f64; 3]) -> Self {
         Rgb(c)
     }
@@ -102,6 +114,7 @@ impl From<[f64; 3]> for Rgb {
 
 impl Index<usize> for Rgb {
     type Output = f64;
+    #[inline]
     fn index(&self, i: usize) -> &f64 {
         &self.0[i]
     }
@@ -109,12 +122,14 @@ impl Index<usize> for Rgb {
 
 impl Add for Rgb {
     type Output = Rgb;
+    #[inline]
     fn add(self, o: Rgb) -> Rgb {
         Rgb([self.0[0] + o.0[0], self.0[1] + o.0[1], self.0[2] + o.0[2]])
     }
 }
 
 impl AddAssign for Rgb {
+    #[inline]
     fn add_assign(&mut self, o: Rgb) {
         *self = *self + o;
     }
@@ -122,6 +137,7 @@ impl AddAssign for Rgb {
 
 impl Sub for Rgb {
     type Output = Rgb;
+    #[inline]
     fn sub(self, o: Rgb) -> Rgb {
         Rgb([self.0[0] - o.0[0], self.0[1] - o.0[1], self.0[2] - o.0[2]])
     }
@@ -129,6 +145,7 @@ impl Sub for Rgb {
 
 impl Mul for Rgb {
     type Output = Rgb;
+    #[inline]
     fn mul(self, o: Rgb) -> Rgb {
         Rgb([self.0[0] * o.0[0], self.0[1] * o.0[1], self.0[2] * o.0[2]])
     }
@@ -136,6 +153,7 @@ impl Mul for Rgb {
 
 impl Mul<f64> for Rgb {
     type Output = Rgb;
+    #[inline]
     fn mul(self, s: f64) -> Rgb {
         self.map(|c| c * s)
     }
@@ -143,12 +161,14 @@ impl Mul<f64> for Rgb {
 
 impl Mul<Rgb> for f64 {
     type Output = Rgb;
+    #[inline]
     fn mul(self, c: Rgb) -> Rgb {
         c * self
     }
 }
 
 impl MulAssign<f64> for Rgb {
+    #[inline]
     fn mul_assign(&mut self, s: f64) {
         *self = *self * s;
     }
@@ -156,6 +176,7 @@ impl MulAssign<f64> for Rgb {
 
 impl Div<f64> for Rgb {
     type Output = Rgb;
+    #[inline]
     fn div(self, s: f64) -> Rgb {
         self.map(|c| c / s)
     }
