@@ -216,6 +216,16 @@ thread_local! {
     static SCRATCH: RefCell<(Directions, Vec<f64>)> = RefCell::new(Default::default());
 }
 
+/// `f` on this thread's scratch buffers, taken out of [`SCRATCH`] for the call and put back
+/// after it: a sampler whose `pdf_many` runs parallel work, during which this thread takes up
+/// another cell, gets fresh buffers instead of a second borrow.
+fn with_scratch<T>(f: impl FnOnce(&mut Directions, &mut Vec<f64>) -> T) -> T {
+    let (mut nodes, mut values) = SCRATCH.take();
+    let out = f(&mut nodes, &mut values);
+    SCRATCH.set((nodes, values));
+    out
+}
+
 /// ∫ pdf over cell `i` (probability units), or `None` when `skip_empty` and a 3×3 probe finds
 /// the pdf 0 there; and the first non-finite pdf value met.
 fn cell_probability(
@@ -238,7 +248,7 @@ fn cell_probability(
     let (r, k) = (i / chart.cols(), i % chart.cols());
     let ((t_hi, t_lo), (p0, p1)) = (chart.ring(r), chart.sector(r, k));
     // A 3×3 probe for the scale of the count.
-    let probe = SCRATCH.with_borrow_mut(|(nodes, values)| {
+    let probe = with_scratch(|nodes, values| {
         nodes.clear();
         for a in [0.1, 0.5, 0.9] {
             for b in [0.1, 0.5, 0.9] {
@@ -306,7 +316,7 @@ fn tensor_cell(
     let azimuths: [(f64, f64); 9] = std::array::from_fn(|j| {
         (pc + ph * nine[j].0).clamp(p0 + 1e-12 * ph, p1 - 1e-12 * ph).sin_cos()
     });
-    SCRATCH.with_borrow_mut(|(nodes, values)| {
+    with_scratch(|nodes, values| {
         nodes.clear();
         for &(x, _) in nine {
             let t = (t_mid + th * x).clamp(t_lo + 1e-12 * th, t_hi - 1e-12 * th);
@@ -316,18 +326,18 @@ fn tensor_cell(
             }
         }
         pdf(nodes, values);
-        tensor_sums(values, nine, five, th * ph, tol)
+        tensor_sums(values, nine, five, (th, ph), tol)
     })
 }
 
 /// The 9 × 9 rule's value and its embedded 5 × 5 rule's from the pdf at the nodes (row-major
-/// in cos α), scaled by the cell's half-widths' product `scale`: the value when they agree to
+/// in cos α), scaled by the cell's half-widths (`th`, `ph`): the value when they agree to
 /// `tol` and every value is positive, else `None` (see [`tensor_cell`]).
 fn tensor_sums(
     values: &[f64],
     nine: &[(f64, f64)],
     five: &[(f64, f64)],
-    scale: f64,
+    (th, ph): (f64, f64),
     tol: f64,
 ) -> Option<f64> {
     let (mut value, mut check) = (0.0, 0.0);
@@ -343,7 +353,7 @@ fn tensor_sums(
             }
         }
     }
-    let (value, check) = (value * scale, check * scale);
+    let (value, check) = (value * th * ph, check * th * ph);
     ((value - check).abs() <= tol).then_some(value)
 }
 
