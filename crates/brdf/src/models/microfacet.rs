@@ -384,7 +384,7 @@ impl Microfacet {
                 Some((b, slopes)) => {
                     let (u0, u1) = (load(&u.u0, i, 0.5), load(&u.u1, i, 0.5));
                     let (wi, h, d, valid) = visible_draw_lanes(b, slopes, V3::splat(wo), u0, u1);
-                    let (wi, h, d) = (lanes_of(wi), lanes_of(h), d.to_array());
+                    let (wi, h, d) = (wi.lanes(), h.lanes(), d.to_array());
                     let valid = mask_lanes(valid);
                     std::array::from_fn(|l| valid[l].then(|| (wi[l], h[l], d[l])))
                 }
@@ -480,13 +480,6 @@ fn visible_draw_lanes<R: Real>(
     // 1/(wo·h), and the sample must agree with `pdf(wi, wo)`.
     let h = (wi + wo).normalized();
     (wi, h, b.d_lanes(h), valid)
-}
-
-/// The four directions of a lane vector.
-#[inline(always)]
-fn lanes_of(v: V3<f64x4>) -> [DVec3; LANES] {
-    let (x, y, z) = (v.x.to_array(), v.y.to_array(), v.z.to_array());
-    std::array::from_fn(|l| DVec3::new(x[l], y[l], z[l]))
 }
 
 /// 4 (1 + Λ(wo)) cos θo, the visible-normal density's denominator (Heitz 2014, eq. 38:

@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 use crate::batch::{SampleBatch, Uniforms};
 use crate::error::{BrdfError, check_colour, check_non_negative};
 use crate::geometry::{Frame, reflect_about_normal};
-use crate::simd::{LANES, Real, f64x4, load, mask_lanes};
+use crate::simd::{LANES, Real, V3, f64x4, load, mask_lanes};
 use crate::warp::PhongLobe;
 use crate::{Brdf, BrdfSample, LobeHint, Rgb};
 
@@ -141,9 +141,9 @@ impl Phong {
         let ok = mask_lanes(z.gt(f64x4::splat(0.0)));
         let cos_r = (x * f64x4::splat(r.x) + y * f64x4::splat(r.y)) + z * f64x4::splat(r.z);
         let rim = mask_lanes(cos_r.lt(f64x4::splat(1e-3)));
-        let (x, y, z, pdf) = (x.to_array(), y.to_array(), z.to_array(), pdf.to_array());
+        let (w, pdf) = (V3::new(x, y, z).lanes(), pdf.to_array());
         std::array::from_fn(|l| {
-            let wi = DVec3::new(x[l], y[l], z[l]);
+            let wi = w[l];
             let pdf = if ok[l] && rim[l] { self.pdf(wi, wo) } else { pdf[l] };
             (ok[l] && pdf > 0.0).then(|| BrdfSample { wi, pdf, weight: self.weight_scale * wi.z })
         })

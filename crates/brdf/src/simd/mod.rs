@@ -398,6 +398,13 @@ impl V3<f64> {
 }
 
 impl V3<f64x4> {
+    /// The four directions, lane by lane.
+    #[inline(always)]
+    pub fn lanes(self) -> [glam::DVec3; LANES] {
+        let (x, y, z) = (self.x.to_array(), self.y.to_array(), self.z.to_array());
+        std::array::from_fn(|l| glam::DVec3::new(x[l], y[l], z[l]))
+    }
+
     /// Four lanes of `d` from index `i` (past the end: `pad` in every component).
     #[inline(always)]
     pub fn load(d: &crate::batch::Directions, i: usize, pad: f64) -> Self {
